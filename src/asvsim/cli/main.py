@@ -16,6 +16,7 @@ COMMAND_MODULES = [
     "asvsim.cli.demo",
     "asvsim.cli.trial",
     "asvsim.cli.bench",
+    "asvsim.cli.pcg",
 ]
 
 

@@ -1,0 +1,744 @@
+"""AirSim ``settings.json`` for SimMode "Vessel" (reference `asvsim-rpc-api.md` §3), typed and checked.
+
+`parse_settings(text)` turns the JSON into frozen dataclasses in SI units (angles converted from
+degrees to radians here, at the edge). Keys are case-sensitive as in the original. A wrong value
+raises `ValueError` naming the key path and what is allowed (``Vehicles.Drone1.Sensors.lidar1.
+NumberOfChannels must be an integer >= 1, got 'x'``). Keys the original reads but asvsim does not
+model (view modes, lens settings, noise shaders, ...) are accepted and listed in
+`Settings.ignored_keys`; keys nobody knows are listed in `Settings.unknown_keys`, so a typo is
+visible without breaking a settings file written for ASVSim.
+
+`default_settings()` is what `asvsim serve` uses without a file: one MilliAmpere named
+"MilliAmpere" with a GNSS "Gps", an IMU "Imu", a LiDAR "Lidar1" and the five vessel cameras.
+"""
+
+from __future__ import annotations
+
+import enum
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+VEHICLE_TYPES = {
+    "milliampere": "milliampere",
+    "qiuxin": "qiuxin",
+    "cybership2": "cybership2",
+    "mariner": "mariner",
+}
+HYDRO_ENGINES = {
+    "": "FossenCurrent",
+    "FossenCurrent": "FossenCurrent",
+    "MarinerHydrodynamics": "MarinerHydrodynamics",
+}
+CLOCK_TYPES = ("", "ScalableClock", "SteppableClock")
+
+#: Built-in vessel cameras: canonical name -> aliases (reference §3.2).
+VESSEL_CAMERA_ALIASES = {
+    "front_center": ("0", "", "fpv"),
+    "front_right": ("1",),
+    "front_left": ("2",),
+    "bottom_center": ("3",),
+    "back_center": ("4",),
+}
+
+
+class SensorType(enum.IntEnum):
+    """AirSim SensorType ids."""
+
+    BAROMETER = 1
+    IMU = 2
+    GPS = 3
+    MAGNETOMETER = 4
+    DISTANCE = 5
+    LIDAR = 6
+    ECHO = 7
+    GPU_LIDAR = 8
+    SENSOR_TEMPLATE = 9
+    MARLOC_UWB = 10
+    WIFI = 11
+
+
+class ImageType(enum.IntEnum):
+    """ASVSim's ImageType ids (not PyPI cosysairsim 3.5.0's, which renumbers 10 and 11)."""
+
+    SCENE = 0
+    DEPTH_PLANAR = 1
+    DEPTH_PERSPECTIVE = 2
+    DEPTH_VIS = 3
+    DISPARITY_NORMALIZED = 4
+    SEGMENTATION = 5
+    SURFACE_NORMALS = 6
+    INFRARED = 7
+    OPTICAL_FLOW = 8
+    OPTICAL_FLOW_VIS = 9
+    ANNOTATION = 10
+
+
+# ---- value types ----------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, kw_only=True)
+class MountPose:
+    """Mount on the vehicle: position in body NED (m), roll/pitch/yaw (rad)."""
+
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class LidarSettings:
+    """Lidar (SensorType 6) parameters; angles in rad, range in m, rates in Hz."""
+
+    number_of_channels: int = 16
+    range_m: float = 100.0
+    measurements_per_cycle: int = 512
+    rotations_per_second: float = 10.0
+    horizontal_fov_start: float = 0.0
+    horizontal_fov_end: float = 2 * math.pi
+    vertical_fov_upper: float = math.radians(10.0)
+    vertical_fov_lower: float = math.radians(-10.0)
+    update_frequency_hz: float = 10.0
+    limit_points: bool = True
+    generate_noise: bool = False
+    min_noise_standard_deviation: float = 0.0
+    noise_distance_scale: float = 1.0
+    external: bool = False
+
+
+@dataclass(frozen=True, kw_only=True)
+class GpsSettings:
+    """GNSS (SensorType 3) accuracy model: eph/epv (m), time constants (s), rates (Hz)."""
+
+    eph_initial: float = 100.0
+    eph_final: float = 0.1
+    epv_initial: float = 100.0
+    epv_final: float = 0.1
+    eph_time_constant: float = 0.9
+    epv_time_constant: float = 0.9
+    update_frequency_hz: float = 50.0
+    update_latency_s: float = 0.2
+    startup_delay_s: float = 1.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class ImuSettings:
+    """IMU (SensorType 2) noise switches and parameters (AirSim units)."""
+
+    generate_noise: bool = False
+    angular_random_walk: float = 0.3
+    gyro_bias_stability_tau: float = 500.0
+    gyro_bias_stability: float = 4.6
+    velocity_random_walk: float = 0.24
+    accel_bias_stability_tau: float = 800.0
+    accel_bias_stability: float = 36.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class SensorSettings:
+    """One sensor of a vehicle; `params` is the type-specific block (None for types not modelled)."""
+
+    name: str
+    sensor_type: SensorType
+    enabled: bool = False
+    mount: MountPose = field(default_factory=MountPose)
+    params: LidarSettings | GpsSettings | ImuSettings | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class CaptureSettings:
+    """Capture settings of one image type of a camera: pixels, horizontal field of view (rad)."""
+
+    image_type: int = 0
+    width: int = 256
+    height: int = 144
+    fov: float = math.pi / 2
+
+
+@dataclass(frozen=True, kw_only=True)
+class CameraSettings:
+    """One camera: mount on the vehicle and capture settings per image type."""
+
+    name: str
+    mount: MountPose = field(default_factory=MountPose)
+    capture: tuple[CaptureSettings, ...] = ()
+    aliases: tuple[str, ...] = ()
+
+    def capture_for(self, image_type: int) -> CaptureSettings:
+        """The capture settings for `image_type` (falls back to the type-0 or default ones)."""
+        by_type = {c.image_type: c for c in self.capture}
+        if image_type in by_type:
+            return by_type[image_type]
+        if 0 in by_type:
+            return CaptureSettings(
+                image_type=image_type, width=by_type[0].width, height=by_type[0].height, fov=by_type[0].fov
+            )
+        return CaptureSettings(image_type=image_type)
+
+
+@dataclass(frozen=True, kw_only=True)
+class VehicleSettings:
+    """One vessel: type (asvsim registry name), hydrodynamics, spawn pose (NED m / rad), sensors."""
+
+    name: str
+    vehicle_type: str = "milliampere"
+    hydrodynamics_engine: str = "FossenCurrent"
+    pawn_path: str = "DefaultVessel"
+    x: float = math.nan
+    y: float = math.nan
+    z: float = math.nan
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+    allow_api_always: bool = True
+    enable_collisions: bool = True
+    sensors: tuple[SensorSettings, ...] = ()
+    cameras: tuple[CameraSettings, ...] = ()
+
+    def sensor(self, sensor_type: SensorType, name: str) -> SensorSettings | None:
+        """Enabled sensor of `sensor_type` called `name` ("" = the first one), or None."""
+        for s in self.sensors:
+            if s.sensor_type == sensor_type and s.enabled and (name == "" or s.name == name):
+                return s
+        return None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Settings:
+    """A parsed settings.json."""
+
+    settings_version: float = 2.0
+    sim_mode: str = "Vessel"
+    clock_type: str = ""
+    clock_speed: float = 1.0
+    local_host_ip: str = ""
+    api_server_port: int = 41451
+    origin_latitude: float = 47.641468
+    origin_longitude: float = -122.140165
+    origin_altitude: float = 122.0
+    wind_n: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    camera_defaults: tuple[CaptureSettings, ...] = ()
+    vehicles: tuple[VehicleSettings, ...] = ()
+    text: str = "{}"
+    ignored_keys: tuple[str, ...] = ()
+    unknown_keys: tuple[str, ...] = ()
+
+    def vehicle(self, name: str) -> VehicleSettings:
+        """Vehicle called `name` ("" = the first); raises KeyError with the original's message."""
+        for v in self.vehicles:
+            if name == "" or v.name == name:
+                return v
+        raise KeyError(
+            f"Vehicle API for '{name}' is not available. This could either because this is "
+            "simulation-only API or this vehicle does not exist"
+        )
+
+
+# ---- parsing helpers ------------------------------------------------------------------------------
+
+
+class _Reader:
+    """Reads typed keys of one JSON object, collecting unknown/ignored keys."""
+
+    def __init__(self, obj: Any, path: str, known: set[str], ignored: set[str], notes: dict[str, list[str]]):
+        if not isinstance(obj, dict):
+            raise ValueError(f"{path or 'settings'} must be a JSON object, got {type(obj).__name__}")
+        self.obj = obj
+        self.path = path
+        for key in obj:
+            where = f"{path}.{key}" if path else key
+            if key in ignored:
+                notes["ignored"].append(where)
+            elif key not in known:
+                notes["unknown"].append(where)
+
+    def _where(self, key: str) -> str:
+        return f"{self.path}.{key}" if self.path else key
+
+    def number(
+        self,
+        key: str,
+        default: float,
+        *,
+        lo: float | None = None,
+        hi: float | None = None,
+        strict_lo: bool = False,
+        nan_ok: bool = False,
+    ) -> float:
+        if key not in self.obj:
+            return default
+        v = self.obj[key]
+        if v is None and nan_ok:
+            return math.nan
+        rng = _range_text(lo, hi, strict_lo)
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ValueError(f"{self._where(key)} must be a number{rng}, got {v!r}")
+        v = float(v)
+        if (
+            not math.isfinite(v)
+            or (lo is not None and (v < lo or (strict_lo and v == lo)))
+            or (hi is not None and v > hi)
+        ):
+            raise ValueError(f"{self._where(key)} must be a finite number{rng}, got {v!r}")
+        return v
+
+    def integer(self, key: str, default: int, *, lo: int | None = None, hi: int | None = None) -> int:
+        if key not in self.obj:
+            return default
+        v = self.obj[key]
+        rng = _range_text(lo, hi, False)
+        if isinstance(v, bool) or not (isinstance(v, int) or (isinstance(v, float) and v.is_integer())):
+            raise ValueError(f"{self._where(key)} must be an integer{rng}, got {v!r}")
+        v = int(v)
+        if (lo is not None and v < lo) or (hi is not None and v > hi):
+            raise ValueError(f"{self._where(key)} must be an integer{rng}, got {v!r}")
+        return v
+
+    def boolean(self, key: str, default: bool) -> bool:
+        if key not in self.obj:
+            return default
+        v = self.obj[key]
+        if not isinstance(v, bool):
+            raise ValueError(f"{self._where(key)} must be true or false, got {v!r}")
+        return v
+
+    def string(self, key: str, default: str) -> str:
+        if key not in self.obj:
+            return default
+        v = self.obj[key]
+        if not isinstance(v, str):
+            raise ValueError(f"{self._where(key)} must be a string, got {v!r}")
+        return v
+
+    def obj_of(self, key: str) -> dict[str, Any]:
+        v = self.obj.get(key, {})
+        if not isinstance(v, dict):
+            raise ValueError(f"{self._where(key)} must be a JSON object, got {type(v).__name__}")
+        return v
+
+    def list_of(self, key: str) -> list[Any]:
+        v = self.obj.get(key, [])
+        if not isinstance(v, list):
+            raise ValueError(f"{self._where(key)} must be a JSON array, got {type(v).__name__}")
+        return v
+
+
+def _range_text(lo: float | None, hi: float | None, strict_lo: bool) -> str:
+    if lo is not None and hi is not None:
+        return f" in [{lo:g}, {hi:g}]"
+    if lo is not None:
+        return f" {'>' if strict_lo else '>='} {lo:g}"
+    if hi is not None:
+        return f" <= {hi:g}"
+    return ""
+
+
+_POSE_KEYS = {"X", "Y", "Z", "Roll", "Pitch", "Yaw"}
+_VIEW_KEYS = {"External", "ExternalLocal", "DrawSensor", "DrawDebugPoints"}
+
+
+def _mount(r: _Reader) -> MountPose:
+    def nz(key: str) -> float:
+        v = r.number(key, 0.0, nan_ok=True)
+        return 0.0 if math.isnan(v) else v
+
+    return MountPose(
+        x=nz("X"),
+        y=nz("Y"),
+        z=nz("Z"),
+        roll=math.radians(nz("Roll")),
+        pitch=math.radians(nz("Pitch")),
+        yaw=math.radians(nz("Yaw")),
+    )
+
+
+_CAPTURE_KEYS = {"ImageType", "Width", "Height", "FOV_Degrees"}
+_CAPTURE_IGNORED = {
+    "AutoExposureSpeed",
+    "AutoExposureBias",
+    "AutoExposureMaxBrightness",
+    "AutoExposureMinBrightness",
+    "MotionBlurAmount",
+    "MotionBlurMax",
+    "TargetGamma",
+    "ProjectionMode",
+    "OrthoWidth",
+    "ChromaticAberrationScale",
+    "IgnoreMarked",
+    "LumenGIEnable",
+    "LumenReflectionEnable",
+    "LumenFinalQuality",
+    "LumenSceneDetail",
+    "LumenSceneLightningDetail",
+}
+#: Largest image side (pixels) a settings file may ask for.
+MAX_IMAGE_SIDE = 8192
+
+
+def _captures(items: list[Any], path: str, notes: dict[str, list[str]]) -> tuple[CaptureSettings, ...]:
+    out = []
+    for i, item in enumerate(items):
+        r = _Reader(item, f"{path}[{i}]", _CAPTURE_KEYS, _CAPTURE_IGNORED, notes)
+        out.append(
+            CaptureSettings(
+                image_type=r.integer("ImageType", 0, lo=0, hi=10),
+                width=r.integer("Width", 256, lo=1, hi=MAX_IMAGE_SIDE),
+                height=r.integer("Height", 144, lo=1, hi=MAX_IMAGE_SIDE),
+                fov=math.radians(r.number("FOV_Degrees", 90.0, lo=0.0, hi=179.0, strict_lo=True)),
+            )
+        )
+    return tuple(out)
+
+
+_LIDAR_KEYS = {
+    "NumberOfChannels",
+    "Range",
+    "MeasurementsPerCycle",
+    "RotationsPerSecond",
+    "HorizontalFOVStart",
+    "HorizontalFOVEnd",
+    "VerticalFOVUpper",
+    "VerticalFOVLower",
+    "UpdateFrequency",
+    "LimitPoints",
+    "GenerateNoise",
+    "MinNoiseStandardDeviation",
+    "NoiseDistanceScale",
+}
+_GPS_KEYS = {
+    "EphInitial",
+    "EphFinal",
+    "EpvInitial",
+    "EpvFinal",
+    "EPH_TimeConstant",
+    "EPV_TimeConstant",
+    "UpdateFrequency",
+    "UpdateLatency",
+    "StartupDelay",
+}
+_IMU_KEYS = {
+    "GenerateNoise",
+    "AngularRandomWalk",
+    "GyroBiasStabilityTau",
+    "GyroBiasStability",
+    "VelocityRandomWalk",
+    "AccelBiasStabilityTau",
+    "AccelBiasStability",
+}
+_SENSOR_IGNORED = _VIEW_KEYS | {"ExternalController", "DataFrame", "ReportFrequency"}
+
+
+def _sensor(name: str, obj: Any, path: str, notes: dict[str, list[str]]) -> SensorSettings:
+    if not isinstance(obj, dict):
+        raise ValueError(f"{path} must be a JSON object, got {type(obj).__name__}")
+    st = obj.get("SensorType")
+    allowed = ", ".join(f"{t.value} ({t.name.lower()})" for t in SensorType)
+    if isinstance(st, bool) or not isinstance(st, int) or st not in SensorType._value2member_map_:
+        raise ValueError(f"{path}.SensorType must be one of {allowed}; got {st!r}")
+    stype = SensorType(st)
+    extra = {SensorType.LIDAR: _LIDAR_KEYS, SensorType.GPS: _GPS_KEYS, SensorType.IMU: _IMU_KEYS}
+    known = {"SensorType", "Enabled"} | _POSE_KEYS | extra.get(stype, set())
+    ignored = _SENSOR_IGNORED if stype in extra else _SENSOR_IGNORED | (set(obj) - known)
+    r = _Reader(obj, path, known, ignored, notes)
+    params: LidarSettings | GpsSettings | ImuSettings | None = None
+    if stype == SensorType.LIDAR:
+        upper = r.number("VerticalFOVUpper", 10.0, lo=-90.0, hi=90.0)
+        lower = r.number("VerticalFOVLower", -10.0, lo=-90.0, hi=90.0)
+        if lower > upper:
+            raise ValueError(f"{path}.VerticalFOVLower ({lower:g}) must be <= VerticalFOVUpper ({upper:g})")
+        start = r.number("HorizontalFOVStart", 0.0, lo=-360.0, hi=360.0)
+        end = r.number("HorizontalFOVEnd", 360.0, lo=-360.0, hi=360.0)
+        if end <= start:
+            raise ValueError(f"{path}.HorizontalFOVEnd ({end:g}) must be > HorizontalFOVStart ({start:g})")
+        params = LidarSettings(
+            number_of_channels=r.integer("NumberOfChannels", 16, lo=1, hi=1024),
+            range_m=r.number("Range", 100.0, lo=0.0, strict_lo=True),
+            measurements_per_cycle=r.integer("MeasurementsPerCycle", 512, lo=1, hi=1_000_000),
+            rotations_per_second=r.number("RotationsPerSecond", 10.0, lo=0.0, strict_lo=True),
+            horizontal_fov_start=math.radians(start),
+            horizontal_fov_end=math.radians(end),
+            vertical_fov_upper=math.radians(upper),
+            vertical_fov_lower=math.radians(lower),
+            update_frequency_hz=r.number("UpdateFrequency", 10.0, lo=0.0, strict_lo=True),
+            limit_points=r.boolean("LimitPoints", True),
+            generate_noise=r.boolean("GenerateNoise", False),
+            min_noise_standard_deviation=r.number("MinNoiseStandardDeviation", 0.0, lo=0.0),
+            noise_distance_scale=r.number("NoiseDistanceScale", 1.0, lo=0.0),
+            external=r.boolean("External", False),
+        )
+    elif stype == SensorType.GPS:
+        params = GpsSettings(
+            eph_initial=r.number("EphInitial", 100.0, lo=0.0),
+            eph_final=r.number("EphFinal", 0.1, lo=0.0),
+            epv_initial=r.number("EpvInitial", 100.0, lo=0.0),
+            epv_final=r.number("EpvFinal", 0.1, lo=0.0),
+            eph_time_constant=r.number("EPH_TimeConstant", 0.9, lo=0.0),
+            epv_time_constant=r.number("EPV_TimeConstant", 0.9, lo=0.0),
+            update_frequency_hz=r.number("UpdateFrequency", 50.0, lo=0.0, strict_lo=True),
+            update_latency_s=r.number("UpdateLatency", 0.2, lo=0.0),
+            startup_delay_s=r.number("StartupDelay", 1.0, lo=0.0),
+        )
+    elif stype == SensorType.IMU:
+        params = ImuSettings(
+            generate_noise=r.boolean("GenerateNoise", False),
+            angular_random_walk=r.number("AngularRandomWalk", 0.3, lo=0.0),
+            gyro_bias_stability_tau=r.number("GyroBiasStabilityTau", 500.0, lo=0.0),
+            gyro_bias_stability=r.number("GyroBiasStability", 4.6, lo=0.0),
+            velocity_random_walk=r.number("VelocityRandomWalk", 0.24, lo=0.0),
+            accel_bias_stability_tau=r.number("AccelBiasStabilityTau", 800.0, lo=0.0),
+            accel_bias_stability=r.number("AccelBiasStability", 36.0, lo=0.0),
+        )
+    return SensorSettings(
+        name=name, sensor_type=stype, enabled=r.boolean("Enabled", False), mount=_mount(r), params=params
+    )
+
+
+_CAMERA_KEYS = _POSE_KEYS | {"CaptureSettings"}
+_CAMERA_IGNORED = _VIEW_KEYS | {"NoiseSettings", "Gimbal", "UnrealEngine", "DetectionSettings"}
+
+
+def _camera(
+    name: str,
+    obj: Any,
+    path: str,
+    defaults: tuple[CaptureSettings, ...],
+    notes: dict[str, list[str]],
+    base: CameraSettings | None = None,
+) -> CameraSettings:
+    r = _Reader(obj, path, _CAMERA_KEYS, _CAMERA_IGNORED, notes)
+    caps = _captures(r.list_of("CaptureSettings"), f"{path}.CaptureSettings", notes) or defaults
+    mount = _mount(r) if (set(r.obj) & _POSE_KEYS or base is None) else base.mount
+    return CameraSettings(name=name, mount=mount, capture=caps, aliases=base.aliases if base else ())
+
+
+_VEHICLE_KEYS = _POSE_KEYS | {
+    "VehicleType",
+    "HydroDynamics",
+    "PawnPath",
+    "AllowAPIAlways",
+    "EnableCollisions",
+    "Sensors",
+    "Cameras",
+}
+_VEHICLE_IGNORED = {
+    "AutoCreate",
+    "DefaultVehicleState",
+    "EnableCollisionPassthrough",
+    "EnableTrace",
+    "IsFpvVehicle",
+    "RC",
+}
+
+
+def builtin_cameras(
+    length_m: float = 5.0, defaults: tuple[CaptureSettings, ...] = ()
+) -> tuple[CameraSettings, ...]:
+    """The five vessel cameras (body NED mounts, m / rad) for a hull of `length_m`.
+
+    front_center at the bow 2 m above the water looking ahead; front_right / front_left 0.5 m to
+    each side of it (a stereo pair); bottom_center under the hull centre looking down;
+    back_center at the stern looking back.
+    """
+    bow, stern = 0.45 * length_m, -0.45 * length_m
+    mounts = {
+        "front_center": MountPose(x=bow, z=-2.0),
+        "front_right": MountPose(x=bow, y=0.5, z=-2.0),
+        "front_left": MountPose(x=bow, y=-0.5, z=-2.0),
+        "bottom_center": MountPose(z=0.5, pitch=-math.pi / 2),
+        "back_center": MountPose(x=stern, z=-2.0, yaw=math.pi),
+    }
+    return tuple(
+        CameraSettings(name=n, mount=mounts[n], capture=defaults, aliases=a)
+        for n, a in VESSEL_CAMERA_ALIASES.items()
+    )
+
+
+def _vehicle(
+    name: str, obj: Any, defaults: tuple[CaptureSettings, ...], notes: dict[str, list[str]]
+) -> VehicleSettings:
+    path = f"Vehicles.{name}"
+    r = _Reader(obj, path, _VEHICLE_KEYS, _VEHICLE_IGNORED, notes)
+    vt = r.string("VehicleType", "MilliAmpere")
+    if vt.lower() not in VEHICLE_TYPES:
+        raise ValueError(
+            f"{path}.VehicleType must be one of MilliAmpere, Qiuxin, Cybership2, Mariner "
+            f"(case-insensitive); got {vt!r}"
+        )
+    vtype = VEHICLE_TYPES[vt.lower()]
+    hydro_obj = r.obj_of("HydroDynamics")
+    hr = _Reader(hydro_obj, f"{path}.HydroDynamics", {"hydrodynamics_engine"}, set(), notes)
+    default_engine = "MarinerHydrodynamics" if vtype == "mariner" else "FossenCurrent"
+    engine = hr.string("hydrodynamics_engine", default_engine if not hydro_obj else "")
+    if engine not in HYDRO_ENGINES:
+        raise ValueError(
+            f'{path}.HydroDynamics.hydrodynamics_engine must be one of "", "FossenCurrent", '
+            f'"MarinerHydrodynamics"; got {engine!r}'
+        )
+    sensors = tuple(_sensor(sn, so, f"{path}.Sensors.{sn}", notes) for sn, so in r.obj_of("Sensors").items())
+    cams = {c.name: c for c in builtin_cameras(5.0, defaults)}
+    for cn, co in r.obj_of("Cameras").items():
+        canonical = next((k for k, a in VESSEL_CAMERA_ALIASES.items() if cn == k or cn in a), cn)
+        cams[canonical] = _camera(canonical, co, f"{path}.Cameras.{cn}", defaults, notes, cams.get(canonical))
+    pose = {k: r.number(k, math.nan if k in "XYZ" else 0.0, nan_ok=True) for k in _POSE_KEYS}
+    return VehicleSettings(
+        name=name,
+        vehicle_type=vtype,
+        hydrodynamics_engine=HYDRO_ENGINES[engine],
+        pawn_path=r.string("PawnPath", "DefaultVessel") or "DefaultVessel",
+        x=pose["X"],
+        y=pose["Y"],
+        z=pose["Z"],
+        roll=math.radians(pose["Roll"] if math.isfinite(pose["Roll"]) else 0.0),
+        pitch=math.radians(pose["Pitch"] if math.isfinite(pose["Pitch"]) else 0.0),
+        yaw=math.radians(pose["Yaw"] if math.isfinite(pose["Yaw"]) else 0.0),
+        allow_api_always=r.boolean("AllowAPIAlways", True),
+        enable_collisions=r.boolean("EnableCollisions", True),
+        sensors=sensors,
+        cameras=tuple(cams.values()),
+    )
+
+
+_TOP_KEYS = {
+    "SettingsVersion",
+    "SimMode",
+    "ClockType",
+    "ClockSpeed",
+    "LocalHostIp",
+    "ApiServerPort",
+    "OriginGeopoint",
+    "CameraDefaults",
+    "Wind",
+    "Vehicles",
+}
+_TOP_IGNORED = {
+    "EnableRpc",
+    "RpcEnabled",
+    "InitialInstanceSegmentation",
+    "ViewMode",
+    "CameraDirector",
+    "ExternalForce",
+    "TimeOfDay",
+    "SubWindows",
+    "Recording",
+    "Annotation",
+    "PawnPaths",
+    "DefaultSensors",
+    "PhysicsEngineName",
+    "SeeDocsAt",
+    "LogMessagesVisible",
+    "EngineSound",
+    "SpeedUnitFactor",
+    "SpeedUnitLabel",
+    "MoveWorldOrigin",
+}
+
+
+def parse_settings(text: str) -> Settings:
+    """Parse and check a settings.json text (see the module docstring)."""
+    try:
+        obj = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"settings.json is not valid JSON: {exc}") from exc
+    notes: dict[str, list[str]] = {"ignored": [], "unknown": []}
+    r = _Reader(obj, "", _TOP_KEYS, _TOP_IGNORED, notes)
+    mode = r.string("SimMode", "Vessel")
+    if mode != "Vessel":
+        raise ValueError(f'SimMode must be "Vessel" (asvsim simulates vessels only); got {mode!r}')
+    clock = r.string("ClockType", "")
+    if clock not in CLOCK_TYPES:
+        raise ValueError(f'ClockType must be one of "", "ScalableClock", "SteppableClock"; got {clock!r}')
+    geo = _Reader(
+        r.obj_of("OriginGeopoint"), "OriginGeopoint", {"Latitude", "Longitude", "Altitude"}, set(), notes
+    )
+    wind = _Reader(r.obj_of("Wind"), "Wind", {"X", "Y", "Z"}, set(), notes)
+    cam_defaults_obj = r.obj_of("CameraDefaults")
+    cd = _Reader(
+        cam_defaults_obj,
+        "CameraDefaults",
+        {"CaptureSettings"},
+        {"NoiseSettings", "Gimbal", "X", "Y", "Z", "Roll", "Pitch", "Yaw"} | _VIEW_KEYS,
+        notes,
+    )
+    defaults = _captures(cd.list_of("CaptureSettings"), "CameraDefaults.CaptureSettings", notes)
+    vehicles_obj = r.obj_of("Vehicles")
+    vehicles = tuple(_vehicle(n, o, defaults, notes) for n, o in vehicles_obj.items())
+    if not vehicles:
+        vehicles = (VehicleSettings(name="MilliAmpere", cameras=builtin_cameras(5.0, defaults)),)
+    return Settings(
+        settings_version=r.number("SettingsVersion", 2.0),
+        sim_mode=mode,
+        clock_type=clock,
+        clock_speed=r.number("ClockSpeed", 1.0, lo=0.0, hi=1e6, strict_lo=True),
+        local_host_ip=r.string("LocalHostIp", ""),
+        api_server_port=r.integer("ApiServerPort", 41451, lo=0, hi=65535),
+        origin_latitude=geo.number("Latitude", 47.641468, lo=-90.0, hi=90.0),
+        origin_longitude=geo.number("Longitude", -122.140165, lo=-180.0, hi=180.0),
+        origin_altitude=geo.number("Altitude", 122.0),
+        wind_n=(wind.number("X", 0.0), wind.number("Y", 0.0), wind.number("Z", 0.0)),
+        camera_defaults=defaults,
+        vehicles=vehicles,
+        text=text,
+        ignored_keys=tuple(notes["ignored"]),
+        unknown_keys=tuple(notes["unknown"]),
+    )
+
+
+def load_settings(path: str | Path) -> Settings:
+    """Read and parse a settings.json file; the error names the file."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError as exc:
+        raise FileNotFoundError(f"settings file {p} does not exist") from exc
+    try:
+        return parse_settings(text)
+    except ValueError as exc:
+        raise ValueError(f"{p}: {exc}") from exc
+
+
+#: settings.json equivalent of `default_settings()`.
+DEFAULT_SETTINGS_JSON = json.dumps(
+    {
+        "SettingsVersion": 2.0,
+        "SimMode": "Vessel",
+        "ClockSpeed": 1.0,
+        "Vehicles": {
+            "MilliAmpere": {
+                "VehicleType": "MilliAmpere",
+                "HydroDynamics": {"hydrodynamics_engine": "FossenCurrent"},
+                "PawnPath": "DefaultVessel",
+                "Sensors": {
+                    "Gps": {"SensorType": 3, "Enabled": True},
+                    "Imu": {"SensorType": 2, "Enabled": True},
+                    "Lidar1": {
+                        "SensorType": 6,
+                        "Enabled": True,
+                        "NumberOfChannels": 1,
+                        "RotationsPerSecond": 1,
+                        "MeasurementsPerCycle": 450,
+                        "Range": 100,
+                        "Z": -3.2,
+                        "VerticalFOVUpper": -2,
+                        "VerticalFOVLower": -3,
+                        "HorizontalFOVStart": -180,
+                        "HorizontalFOVEnd": 180,
+                    },
+                },
+            }
+        },
+    },
+    indent=2,
+)
+
+
+def default_settings() -> Settings:
+    """One MilliAmpere "MilliAmpere" with GNSS "Gps", IMU "Imu", LiDAR "Lidar1" and 5 cameras.
+
+    The LiDAR is the RL examples' one (1 channel, 450 measurements over -180..180 deg, 1 rev/s).
+    """
+    return parse_settings(DEFAULT_SETTINGS_JSON)
