@@ -124,7 +124,8 @@ class CameraConfig:
         for fname in ("p_sensor_b", "rpy_rad"):
             val = np.asarray(getattr(self, fname), dtype=float)
             if val.shape != (3,) or not np.all(np.isfinite(val)):
-                raise ValueError(f"CameraConfig.{fname} must be 3 finite numbers, got {getattr(self, fname)!r}")
+                raise ValueError(
+                    f"CameraConfig.{fname} must be 3 finite numbers, got {getattr(self, fname)!r}")
         if not 0.0 < self.near_m < self.far_m:
             raise ValueError(f"CameraConfig.near_m/far_m must satisfy 0 < near_m < far_m, got "
                              f"{self.near_m!r}, {self.far_m!r}")
@@ -379,7 +380,8 @@ def _check_image_type(image_type: int) -> ImageType:
     try:
         it = ImageType(int(image_type))
     except (ValueError, TypeError) as exc:
-        raise ValueError(f"image_type must be one of {[int(t) for t in ImageType]}, got {image_type!r}") from exc
+        raise ValueError(
+            f"image_type must be one of {[int(t) for t in ImageType]}, got {image_type!r}") from exc
     if it not in SUPPORTED_IMAGE_TYPES:
         raise ValueError(f"image_type {int(it)} ({it.name}) is not rendered; supported: "
                          f"{[int(t) for t in SUPPORTED_IMAGE_TYPES]}")
