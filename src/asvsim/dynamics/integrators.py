@@ -54,8 +54,12 @@ def derivatives_batch(model, X, CMD, ENV, M, Minv, damp, thr, geo, coef, t, orig
 
 @njit
 def integrate_batch(model, method, X, CMD, ENV, M, Minv, damp, thr, geo, coef, t0, dt, nsteps, original,
-                    SHALLOW) -> None:
-    """Advance every vessel of X (N, S) in place by `nsteps` steps of `dt` seconds."""
+                    SHALLOW, wrap) -> None:
+    """Advance every vessel of X (N, S) in place by `nsteps` steps of `dt` seconds.
+
+    wrap: wrap psi to (-pi, pi] after each step (False keeps the unwrapped heading that the
+    original's quaternion-based nu_c_dot bug depends on).
+    """
     n, size = X.shape
     k1 = np.empty(size)
     k2 = np.empty(size)
@@ -85,5 +89,6 @@ def integrate_batch(model, method, X, CMD, ENV, M, Minv, damp, thr, geo, coef, t
                       k4)
                 for j in range(size):
                     x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-            x[2] = math.atan2(math.sin(x[2]), math.cos(x[2]))
+            if wrap:
+                x[2] = math.atan2(math.sin(x[2]), math.cos(x[2]))
             t += dt

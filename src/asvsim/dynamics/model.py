@@ -15,6 +15,10 @@ columns    meaning
 Physics modes: "paper" (the paper's equations done right) and "asvsim" (the original code's
 quirks: yaw-arm sign, the nu_c_dot bug, mirrored wind force with gust factor, Mariner's instant
 rudder delta = a - 0.5 rad ignoring thrust, wind and current, no reverse thrust).
+
+psi is wrapped to (-pi, pi] after every step, except for small vessels in `asvsim` mode: there the
+original's nu_c_dot term reads the orientation quaternion's z component sin(psi/2), whose sign
+flips with every full turn, so the heading is kept unwrapped (use `wrap_angle` to report it).
 """
 
 from __future__ import annotations
@@ -287,7 +291,8 @@ class VesselDynamics:
         cmd, packed, shallow = self._prepare(x, thrust, angle, env)
         out = np.array(x, dtype=np.float64, order="C", copy=True)
         integrate_batch(self._model, method, out, cmd, packed, self._M, self._Minv, self._damp, self._thr,
-                        self._geo, self._coef, float(t), float(dt), int(nsteps), self._original, shallow)
+                        self._geo, self._coef, float(t), float(dt), int(nsteps), self._original, shallow,
+                        not (self._original and self._model == MODEL_FOSSEN))
         if self._model == MODEL_MARINER and self._original:
             out[:, 6 + self.n_thrusters:] = np.clip(cmd[:, self.n_thrusters:] - 0.5, -MAX_RUDDER_RAD, MAX_RUDDER_RAD)
         return out
