@@ -144,7 +144,8 @@ class DWAConfig:
         if not problems:
             if not 0 <= self.min_speed_mps < self.max_speed_mps:
                 problems.append(
-                    f"min_speed_mps: must be in [0, max_speed_mps={self.max_speed_mps}), got {self.min_speed_mps}"
+                    f"min_speed_mps: must be in [0, max_speed_mps={self.max_speed_mps}), "
+                    f"got {self.min_speed_mps}"
                 )
             for name in ("goal_weight", "speed_weight", "obstacle_weight"):
                 if not 0 <= getattr(self, name) < math.inf:

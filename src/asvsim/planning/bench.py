@@ -1,0 +1,117 @@
+"""``asvsim bench dwa``: the vectorised DWA against the per-candidate loop reference, same inputs.
+
+Both planners get the same states in the paper-like channel (:func:`asvsim.planning.channel.default_channel`),
+the same radar-like obstacle map (bank and moored-vessel outline points within ``radar_range_m``,
+rasterised at 0.5 m) and the full 4,800 x 40 window of Appendix A (:meth:`DWAConfig.full_window`). The
+loop reference lives in ``benchmarks/dwa_reference.py`` of the source tree and is loaded from there.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import time
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+
+from asvsim.planning.channel import default_channel
+from asvsim.planning.dwa import DWAConfig, plan, wrap_angle
+from asvsim.planning.obstacle_map import ObstacleMap
+
+__all__ = ["run_benchmark", "load_reference"]
+
+
+def load_reference() -> ModuleType:
+    """Import ``benchmarks/dwa_reference.py`` from the source checkout this package was installed from."""
+    for parent in Path(__file__).resolve().parents:
+        candidate = parent / "benchmarks" / "dwa_reference.py"
+        if candidate.is_file():
+            spec = importlib.util.spec_from_file_location("asvsim_dwa_reference", candidate)
+            assert spec is not None and spec.loader is not None
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+            return module
+    raise FileNotFoundError(
+        "benchmarks/dwa_reference.py: not found above the installed package; "
+        "run the DWA benchmark from a source checkout (pip install -e .)"
+    )
+
+
+def _states(n: int, rng: np.random.Generator) -> list[tuple[np.ndarray, float, float, np.ndarray]]:
+    """Random poses in the channel water heading roughly along it, with speeds, yaw rates and goals."""
+    channel = default_channel()
+    path = channel.path_n
+    out = []
+    while len(out) < n:
+        seg = int(rng.integers(0, len(path) - 1))
+        a, b = path[seg], path[seg + 1]
+        d = (b - a) / np.linalg.norm(b - a)
+        p = a + rng.uniform(0.1, 0.9) * (b - a) + rng.uniform(-12, 12) * np.array([-d[1], d[0]])
+        eta = np.array([p[0], p[1], float(wrap_angle(math.atan2(d[1], d[0]) + rng.normal(0, 0.3)))])
+        if not channel.footprint_collides(eta, 8.0, 4.0):
+            out.append((eta, float(rng.uniform(1.0, 5.0)), float(rng.uniform(-0.2, 0.2)), b))
+    return out
+
+
+def run_benchmark(
+    *, n_states: int = 5, repeats: int = 20, radar_range_m: float = 100.0, seed: int = 0
+) -> dict[str, float | int | bool | str]:
+    """Time both planners on ``n_states`` random channel states; returns the JSON-ready summary.
+
+    Keys: ``median_ms`` (vectorised, median over ``n_states x repeats`` calls), ``reference_median_ms``
+    (loop reference, one call per state), ``speedup`` (their ratio), ``same_command`` (both chose the
+    same (v, omega) on every state), plus the problem size.
+    """
+    if n_states < 1 or repeats < 1:
+        raise ValueError(f"n_states, repeats: must be >= 1, got {n_states}, {repeats}")
+    ref = load_reference()
+    rng = np.random.default_rng(seed)
+    cfg = DWAConfig().full_window()
+    channel = default_channel()
+    outline = channel.boundary_points(0.5)
+    fast_ms: list[float] = []
+    ref_ms: list[float] = []
+    same = True
+    n_cells = []
+    n_candidates = 0
+    for eta, v, w, goal in _states(n_states, rng):
+        near = outline[np.hypot(outline[:, 0] - eta[0], outline[:, 1] - eta[1]) < radar_range_m]
+        r = radar_range_m
+        om = ObstacleMap.from_points(near, 0.5, bounds_n=(eta[0] - r, eta[0] + r, eta[1] - r, eta[1] + r))
+        obstacle_points = om.obstacle_points()
+        n_cells.append(len(obstacle_points))
+        res = plan(eta, v, w, goal, om, cfg)  # warm-up
+        n_candidates = res.n_candidates
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            res = plan(eta, v, w, goal, om, cfg)
+            fast_ms.append(1e3 * (time.perf_counter() - t0))
+        t0 = time.perf_counter()
+        ref_v, ref_w, _, _ = ref.dwa_control_reference(
+            eta, v, w, goal, obstacle_points, om.origin_n, om.resolution_m, om.shape, cfg
+        )
+        ref_ms.append(1e3 * (time.perf_counter() - t0))
+        same = same and (res.speed_mps, res.yaw_rate_rad_s) == (ref_v, ref_w)
+    median = float(np.median(fast_ms))
+    ref_median = float(np.median(ref_ms))
+    return {
+        "median_ms": round(median, 3),
+        "reference_median_ms": round(ref_median, 1),
+        "speedup": round(ref_median / median, 1),
+        "same_command": bool(same),
+        "candidates": int(n_candidates),
+        "predicted_states": cfg.n_steps,
+        "states": n_states,
+        "repeats": repeats,
+        "median_obstacle_cells": int(np.median(n_cells)),
+        "p90_ms": round(float(np.percentile(fast_ms, 90)), 3),
+        "paper_median_ms": 1300.0,
+    }
+
+
+if __name__ == "__main__":
+    import json
+
+    print(json.dumps(run_benchmark(), indent=2))
