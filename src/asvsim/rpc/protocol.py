@@ -147,8 +147,22 @@ def pack_notification(method: str, params: list[Any] | tuple[Any, ...]) -> bytes
 
 
 def new_unpacker(max_buffer_size: int) -> msgpack.Unpacker:
-    """A streaming unpacker: str as str, bin as bytes, map keys str/bin only, buffer capped."""
-    return msgpack.Unpacker(raw=False, max_buffer_size=max_buffer_size, strict_map_key=True)
+    """A streaming unpacker: str as str, bin as bytes, map keys str/bin only, buffer capped.
+
+    str/bin lengths are not limited here (the caller caps the bytes it feeds, so an oversized
+    blob is reported as an oversized request); array/map lengths are capped by the buffer size
+    (an element takes at least one byte), which stops hostile headers from allocating.
+    """
+    return msgpack.Unpacker(
+        raw=False,
+        max_buffer_size=max_buffer_size,
+        strict_map_key=True,
+        max_str_len=2**31 - 1,
+        max_bin_len=2**31 - 1,
+        max_array_len=max_buffer_size,
+        max_map_len=max_buffer_size // 2,
+        max_ext_len=max_buffer_size,
+    )
 
 
 def parse_message(msg: Any) -> tuple[int, int | None, str, list[Any]]:

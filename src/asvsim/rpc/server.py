@@ -15,6 +15,7 @@ import inspect
 import logging
 import socket
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -172,6 +173,7 @@ class RpcServer:
     def _serve_connection(self, conn: socket.socket) -> None:
         unpacker = protocol.new_unpacker(self.max_request_bytes)
         fed = 0  # bytes fed into the unpacker
+        boundary = 0  # offset where the message being received starts
         head = b""  # first bytes of the message being received (for oversize answers)
         try:
             while not self._stopped.is_set():
@@ -181,20 +183,22 @@ class RpcServer:
                     break
                 if not data:
                     break
-                pending = fed - unpacker.tell()
+                pending = fed - boundary
                 if pending + len(data) > self.max_request_bytes:
                     self._reject_oversized(conn, head if pending else data, pending + len(data))
+                    self._drain(conn)
                     break
                 unpacker.feed(data)
                 fed += len(data)
                 try:
                     for msg in unpacker:
+                        boundary = unpacker.tell()
                         if not self._handle(conn, msg):
                             return
                 except (msgpack.FormatError, msgpack.StackError, ValueError) as exc:
                     log.info("rpc: closing a connection that sent malformed msgpack (%s)", exc)
                     break
-                remaining = fed - unpacker.tell()
+                remaining = fed - boundary
                 if remaining == 0:
                     head = b""
                 elif remaining <= len(data):
@@ -215,6 +219,18 @@ class RpcServer:
             f"request of at least {size} bytes exceeds the server's limit of {self.max_request_bytes} bytes"
         )
         self._send(conn, protocol.pack_response(msgid, protocol.exception_error(method, "?", what), None))
+
+    def _drain(self, conn: socket.socket, seconds: float = 1.0) -> None:
+        """Half-close and read what the peer still sends, so that the error answer arrives
+        before the connection is closed (closing with unread data resets it)."""
+        try:
+            conn.shutdown(socket.SHUT_WR)
+            conn.settimeout(0.1)
+            deadline = time.monotonic() + seconds
+            while time.monotonic() < deadline and conn.recv(1 << 16):
+                pass
+        except OSError:
+            pass
 
     def _send(self, conn: socket.socket, payload: bytes) -> bool:
         try:
