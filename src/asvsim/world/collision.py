@@ -1,0 +1,122 @@
+"""Collision tests between hull footprints and the world (shapely, 2.5-D).
+
+A hull occupies the footprint of `asvsim.world.scene.hull_footprint` over the NED z-range
+`(-air_draft_m, draft_m)`. It collides with an object when the footprints intersect with positive
+area and the z-ranges overlap, so a bridge deck whose underside is higher than the air draft is
+passed under, its piers are not. It runs aground where the water depth at the hull's centre or any
+outline point is less than the draft.
+
+API
+---
+    checker = StaticCollider(scene)            # STRtree over the scene's static objects
+    hit = checker.check(footprint_n, air_draft_m, draft_m)   # Contact | None
+    hit = footprint_contact(footprint_n, polygon, name, instance_id, semantic)  # vs one shape
+    ground = grounding_contact(scene, footprint_n, centre_n, draft_m)
+
+`Contact` carries the object's name, instance id and semantic class, the impact point (centroid of
+the overlap), the contact normal (unit, world NED, pointing from the obstacle towards the hull, z
+= 0) and the penetration depth (metres, how far the deepest hull point lies inside the obstacle).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+from shapely.ops import nearest_points
+
+from asvsim.world.scene import Scene, SemanticClass
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One detected contact (world NED, metres)."""
+
+    object_name: str
+    object_id: int
+    semantic: SemanticClass
+    position_n: np.ndarray  # (3,) impact point, z = 0 (water line)
+    normal_n: np.ndarray  # (3,) unit, from the obstacle towards the hull
+    penetration_m: float
+
+
+def footprint_contact(
+    footprint_n: np.ndarray,
+    obstacle: Polygon,
+    name: str,
+    instance_id: int,
+    semantic: SemanticClass,
+    hull: Polygon | None = None,
+) -> Contact | None:
+    """Contact of a hull outline (P, 2) with one obstacle polygon, or None if they do not overlap."""
+    hull = Polygon(footprint_n) if hull is None else hull
+    if not hull.intersects(obstacle):
+        return None
+    overlap = hull.intersection(obstacle)
+    if overlap.area <= 1e-9:
+        return None
+    c = np.asarray(overlap.centroid.coords[0])
+    centre = np.asarray(hull.centroid.coords[0])
+    boundary = obstacle.boundary
+    if obstacle.contains(Point(centre)):
+        # Hull centre inside (e.g. spawned into it): push out along the nearest boundary point.
+        _, near = nearest_points(Point(centre), boundary)
+        d = np.asarray(near.coords[0]) - centre
+    else:
+        _, near = nearest_points(Point(centre), obstacle)
+        d = centre - np.asarray(near.coords[0])
+    norm = float(np.hypot(*d))
+    normal = d / norm if norm > 1e-12 else np.array([1.0, 0.0])
+    inside = shapely.contains_xy(obstacle, footprint_n[:, 0], footprint_n[:, 1])
+    pts = shapely.points(footprint_n[inside]) if inside.any() else shapely.points(c[None])
+    pen = float(np.max(shapely.distance(pts, boundary))) if inside.any() else 0.0
+    return Contact(
+        name, instance_id, semantic, np.array([c[0], c[1], 0.0]), np.array([normal[0], normal[1], 0.0]), pen
+    )
+
+
+class StaticCollider:
+    """Spatial index over a scene's static objects for hull-vs-world tests."""
+
+    def __init__(self, scene: Scene) -> None:
+        self.scene = scene
+        self._idx = [i for i, o in enumerate(scene.objects) if o.static and len(o.footprint_n) >= 3]
+        self._polys = [scene.polygons[i] for i in self._idx]
+        self._tree = shapely.STRtree(self._polys)
+
+    def check(self, footprint_n: np.ndarray, air_draft_m: float, draft_m: float) -> Contact | None:
+        """The deepest contact of the hull with a static object whose z-range it overlaps, or None."""
+        hull = Polygon(footprint_n)
+        best: Contact | None = None
+        for k in self._tree.query(hull, predicate="intersects"):
+            obj = self.scene.objects[self._idx[int(k)]]
+            if not obj.overlaps_z(-air_draft_m, draft_m):
+                continue
+            c = footprint_contact(
+                footprint_n, self._polys[int(k)], obj.name, obj.instance_id, obj.semantic, hull
+            )
+            if c is not None and (best is None or c.penetration_m > best.penetration_m):
+                best = c
+        return best
+
+
+def grounding_contact(
+    scene: Scene, footprint_n: np.ndarray, centre_n: np.ndarray, draft_m: float
+) -> Contact | None:
+    """Contact with the bottom where the depth under the hull (centre or outline) is < draft."""
+    pts = np.vstack([np.asarray(centre_n, float)[None, :2], footprint_n])
+    depth = scene.depth_at(pts)
+    k = int(np.argmin(depth))
+    if depth[k] >= draft_m:
+        return None
+    p = pts[k]
+    return Contact(
+        "seabed",
+        -1,
+        SemanticClass.LAND,
+        np.array([p[0], p[1], float(depth[k])]),
+        np.array([0.0, 0.0, -1.0]),
+        float(draft_m - depth[k]),
+    )

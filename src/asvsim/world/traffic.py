@@ -1,0 +1,243 @@
+"""Traffic: static buoys and moving vessels spawned along a path, deterministic from a Generator.
+
+As in the paper's RL set-up (4 static buoys, 2 dynamic vessels with a random speed and heading),
+objects are spawned near a path (the ego's route to its goal, e.g. the PCG centre line). Every
+spawned footprint lies in free water (`Scene.free_water`) and keeps `min_separation_m` from the
+others, from the ego hull(s) and from land. Moving vessels go at constant speed along a straight
+course (`motion="straight"`: random heading, or `heading="along"` the path) or follow a waypoint
+path (`motion="waypoints"`, the path itself from the spawn point on, back and forth). Their pose
+is a pure function of time (`TrafficObject.pose_at(t)`), so a run replays and restores exactly.
+
+API
+---
+    cfg = TrafficConfig(static=4, dynamic=2)
+    objs = spawn_traffic(scene, path_n, cfg, rng, keep_clear_n=[ego_footprint])
+    objs[i].pose_at(t) -> (x_n, y_n, psi); objs[i].footprint_at(t) -> (P, 2)
+
+Units: metres, seconds, radians (world NED).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from shapely.geometry import LineString, Point, Polygon
+
+from asvsim.world.scene import Scene, SemanticClass, hull_footprint
+
+Motion = Literal["static", "straight", "waypoints"]
+
+
+@dataclass(frozen=True, kw_only=True)
+class TrafficConfig:
+    """How much traffic to spawn and how (validated on construction).
+
+    Attributes:
+        static: number of buoys (>= 0).
+        dynamic: number of moving vessels (>= 0).
+        speed_mps: (min, max) speed of moving vessels, m/s.
+        heading: "random" (uniform in (-pi, pi]) or "along" the path direction at the spawn point.
+        motion: "straight" (constant course) or "waypoints" (follow the path back and forth).
+        buoy_radius_m: buoy radius, m.
+        buoy_height_m: buoy height above water, m.
+        vessel_length_m: (min, max) length of moving vessels, m; the beam is length / 3.
+        vessel_height_m: height above water of moving vessels, m.
+        corridor_m: half-width of the band around the path where objects spawn, m.
+        start_clear_m: no spawning within this distance of the path start (the ego), m.
+        end_clear_m: no spawning within this distance of the path end, m.
+        min_separation_m: clearance between spawned objects, land and the ego, m.
+        max_tries: spawn draws per object before a ValueError.
+    """
+
+    static: int = 4
+    dynamic: int = 2
+    speed_mps: tuple[float, float] = (0.5, 2.0)
+    heading: Literal["random", "along"] = "random"
+    motion: Literal["straight", "waypoints"] = "straight"
+    buoy_radius_m: float = 0.75
+    buoy_height_m: float = 1.5
+    vessel_length_m: tuple[float, float] = (5.0, 12.0)
+    vessel_height_m: float = 2.0
+    corridor_m: float = 10.0
+    start_clear_m: float = 20.0
+    end_clear_m: float = 5.0
+    min_separation_m: float = 3.0
+    max_tries: int = 200
+
+    def __post_init__(self) -> None:
+        for name in ("static", "dynamic", "max_tries"):
+            v = getattr(self, name)
+            if (
+                isinstance(v, bool)
+                or not isinstance(v, (int, np.integer))
+                or v < (1 if name == "max_tries" else 0)
+            ):
+                raise ValueError(f"traffic {name}: must be a non-negative integer, got {v!r}")
+        for name in ("speed_mps", "vessel_length_m"):
+            v = getattr(self, name)
+            if (
+                len(v) != 2
+                or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)
+                or v[0] > v[1]
+            ):
+                raise ValueError(
+                    f"traffic {name}: must be (min, max) finite numbers with min <= max, got {v!r}"
+                )
+            if v[0] < 0 or (name == "vessel_length_m" and v[0] <= 0):
+                raise ValueError(f"traffic {name}: must be positive, got {v!r}")
+            object.__setattr__(self, name, (float(v[0]), float(v[1])))
+        for name in ("buoy_radius_m", "buoy_height_m", "vessel_height_m"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"traffic {name}: must be > 0, got {v!r}")
+        for name in ("corridor_m", "start_clear_m", "end_clear_m", "min_separation_m"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ValueError(f"traffic {name}: must be >= 0, got {v!r}")
+        if self.heading not in ("random", "along"):
+            raise ValueError(f"traffic heading: must be 'random' or 'along', got {self.heading!r}")
+        if self.motion not in ("straight", "waypoints"):
+            raise ValueError(f"traffic motion: must be 'straight' or 'waypoints', got {self.motion!r}")
+
+
+def _circle(radius: float, n: int = 12) -> np.ndarray:
+    a = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
+    return radius * np.c_[np.cos(a), np.sin(a)]
+
+
+@dataclass(frozen=True, eq=False)
+class TrafficObject:
+    """A buoy or a moving vessel; its pose is a pure function of time.
+
+    Attributes:
+        name: unique name ("buoy_0", "traffic_vessel_1", ...).
+        semantic: BUOY or VESSEL.
+        motion: "static", "straight" or "waypoints".
+        eta0_n: (3,) pose at t = 0 (x_n, y_n, psi), metres / rad.
+        speed_mps: constant speed, m/s (0 for buoys).
+        length_m, beam_m: size (a buoy: its diameter twice), m.
+        height_m: height above water, m; draft_m: depth below it, m.
+        waypoints_n: (W, 2) path for motion "waypoints" (starts at eta0), world NED.
+    """
+
+    name: str
+    semantic: SemanticClass
+    motion: Motion
+    eta0_n: np.ndarray
+    speed_mps: float
+    length_m: float
+    beam_m: float
+    height_m: float
+    draft_m: float
+    waypoints_n: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+
+    @property
+    def is_buoy(self) -> bool:
+        """True for a buoy (round footprint)."""
+        return self.semantic == SemanticClass.BUOY
+
+    def pose_at(self, t: float) -> np.ndarray:
+        """(x_n, y_n, psi) at time t (s)."""
+        if self.motion == "static" or self.speed_mps == 0.0:
+            return self.eta0_n.copy()
+        if self.motion == "straight":
+            psi = self.eta0_n[2]
+            d = self.speed_mps * t
+            return np.array([self.eta0_n[0] + d * math.cos(psi), self.eta0_n[1] + d * math.sin(psi), psi])
+        wp = self.waypoints_n
+        seg = np.diff(wp, axis=0)
+        lens = np.hypot(seg[:, 0], seg[:, 1])
+        total = float(lens.sum())
+        if total <= 0:
+            return self.eta0_n.copy()
+        s = (self.speed_mps * t) % (2 * total)
+        backwards = s > total
+        s = 2 * total - s if backwards else s
+        k = int(min(np.searchsorted(np.cumsum(lens), s, side="right"), len(lens) - 1))
+        s0 = float(np.sum(lens[:k]))
+        f = (s - s0) / lens[k] if lens[k] > 0 else 0.0
+        p = wp[k] + f * seg[k]
+        psi = math.atan2(seg[k, 1], seg[k, 0]) + (math.pi if backwards else 0.0)
+        return np.array([p[0], p[1], math.remainder(psi, 2 * math.pi)])
+
+    def footprint_at(self, t: float) -> np.ndarray:
+        """(P, 2) footprint at time t, world NED."""
+        eta = self.pose_at(t)
+        if self.is_buoy:
+            return eta[:2] + _circle(0.5 * self.length_m)
+        return hull_footprint(self.length_m, self.beam_m, eta)
+
+
+def spawn_traffic(
+    scene: Scene,
+    path_n: np.ndarray,
+    cfg: TrafficConfig,
+    rng: np.random.Generator,
+    keep_clear_n: list[np.ndarray] | None = None,
+) -> list[TrafficObject]:
+    """Spawn `cfg.static` buoys then `cfg.dynamic` vessels near `path_n` ((W, 2), world NED).
+
+    Raises ValueError (naming the counts) when an object finds no free spot in `cfg.max_tries`.
+    """
+    path = np.asarray(path_n, dtype=float).reshape(-1, 2)
+    if len(path) < 2:
+        raise ValueError(f"traffic path_n: need at least 2 points, got {len(path)}")
+    line = LineString(path)
+    lo, hi = cfg.start_clear_m, line.length - cfg.end_clear_m
+    if (cfg.static or cfg.dynamic) and hi <= lo:
+        raise ValueError(
+            f"traffic: path of {line.length:.1f} m is shorter than start_clear_m + end_clear_m "
+            f"({cfg.start_clear_m} + {cfg.end_clear_m})"
+        )
+    free = scene.free_water(max_z=-0.0)
+    free = free.buffer(-cfg.min_separation_m) if cfg.min_separation_m > 0 else free
+    taken = [Polygon(p).buffer(cfg.min_separation_m) for p in (keep_clear_n or [])]
+    out: list[TrafficObject] = []
+    for k in range(cfg.static + cfg.dynamic):
+        buoy = k < cfg.static
+        for _ in range(cfg.max_tries):
+            s = rng.uniform(lo, hi)
+            off = rng.uniform(-cfg.corridor_m, cfg.corridor_m)
+            p0 = np.asarray(line.interpolate(s).coords[0])
+            p1 = np.asarray(line.interpolate(min(s + 0.5, line.length)).coords[0])
+            along = math.atan2(p1[1] - p0[1], p1[0] - p0[0])
+            c = p0 + off * np.array([-math.sin(along), math.cos(along)])
+            if buoy:
+                obj = TrafficObject(
+                    name=f"buoy_{k}", semantic=SemanticClass.BUOY, motion="static",
+                    eta0_n=np.array([c[0], c[1], 0.0]), speed_mps=0.0, length_m=2 * cfg.buoy_radius_m,
+                    beam_m=2 * cfg.buoy_radius_m, height_m=cfg.buoy_height_m, draft_m=0.5,
+                )  # fmt: skip
+            else:
+                length = rng.uniform(*cfg.vessel_length_m)
+                speed = rng.uniform(*cfg.speed_mps)
+                psi = rng.uniform(-math.pi, math.pi) if cfg.heading == "random" else along
+                wp = np.zeros((0, 2))
+                motion: Motion = cfg.motion
+                if motion == "waypoints":
+                    rest = [q for q in path if line.project(Point(q)) > s]
+                    wp = np.array([c, *rest]) if rest else np.array([c, path[-1]])
+                    psi = math.atan2(wp[1, 1] - wp[0, 1], wp[1, 0] - wp[0, 0])
+                obj = TrafficObject(
+                    name=f"traffic_vessel_{k - cfg.static}", semantic=SemanticClass.VESSEL, motion=motion,
+                    eta0_n=np.array([c[0], c[1], math.remainder(psi, 2 * math.pi)]), speed_mps=speed,
+                    length_m=length, beam_m=length / 3.0, height_m=cfg.vessel_height_m,
+                    draft_m=0.1 * length,
+                    waypoints_n=wp,
+                )  # fmt: skip
+            poly = Polygon(obj.footprint_at(0.0))
+            if not free.contains(poly) or any(poly.intersects(q) for q in taken):
+                continue
+            out.append(obj)
+            taken.append(poly.buffer(cfg.min_separation_m))
+            break
+        else:
+            raise ValueError(
+                f"traffic: no free spot for object {k + 1} of static={cfg.static} + dynamic={cfg.dynamic} "
+                f"in {cfg.max_tries} tries (corridor_m={cfg.corridor_m}, "
+                f"min_separation_m={cfg.min_separation_m})"
+            )
+    return out
