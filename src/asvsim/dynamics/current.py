@@ -9,19 +9,21 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from ._jit import njit_inline as njit
 
 
 @njit
-def current_body_rate(psi: float, r: float, vx: float, vy: float, original_bug: bool) -> tuple[float, float]:
+def current_body_rate(psi: float, c: float, s: float, r: float, vx: float, vy: float,
+                      original_bug: bool) -> tuple[float, float]:
     """d(nu_c)/dt in the body frame (m/s^2) for a constant world current (vx, vy).
+
+    c, s: cos(psi), sin(psi) (passed in so the caller's trigonometry is reused).
 
     original_bug=True reproduces ASVSim's term: the quaternion z component sin(psi/2) used as the
     angle and a wrong sign in the (2,2) entry (reference §2.3, §6 item 2).
     """
     if original_bug:
         q = math.sin(0.5 * psi)
-        s, c = math.sin(q), math.cos(q)
-        return r * (-s * vx + c * vy), r * (-c * vx + s * vy)
-    s, c = math.sin(psi), math.cos(psi)
+        sq, cq = math.sin(q), math.cos(q)
+        return r * (-sq * vx + cq * vy), r * (-cq * vx + sq * vy)
     return r * (-s * vx + c * vy), r * (-c * vx - s * vy)

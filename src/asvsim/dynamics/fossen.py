@@ -12,10 +12,9 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from ._jit import njit_inline as njit
 from .current import current_body_rate
 from .hydro import coriolis_force, damping_force
-from .kinematics import world_to_body
 from .thrusters import thruster_force
 from .wind import wind_force_load, wind_load
 
@@ -41,7 +40,8 @@ def fossen_xdot(x, cmd, env, M, Minv, damp, thr, geo, t: float, original: bool, 
     K = thr.shape[0]
     psi, u, v, r = x[2], x[3], x[4], x[5]
     vcx, vcy = env[ENV_VCX], env[ENV_VCY]
-    ucb, vcb = world_to_body(psi, vcx, vcy)
+    c, s = math.cos(psi), math.sin(psi)
+    ucb, vcb = c * vcx + s * vcy, -s * vcx + c * vcy
     ur, vr = u - ucb, v - vcb
     cx, cy, cn = coriolis_force(M[0, 0], M[1, 1], M[1, 2], M[2, 1], ur, vr, r)
     dx, dy, dn = damping_force(damp, shallow, ur, vr, r)
@@ -64,11 +64,10 @@ def fossen_xdot(x, cmd, env, M, Minv, damp, thr, geo, t: float, original: bool, 
         tx += fx
         ty += fy
         tn += fn
-    ncu, ncv = current_body_rate(psi, r, vcx, vcy, original)
+    ncu, ncv = current_body_rate(psi, c, s, r, vcx, vcy, original)
     out[3] = Minv[0, 0] * tx + Minv[0, 1] * ty + Minv[0, 2] * tn + ncu
     out[4] = Minv[1, 0] * tx + Minv[1, 1] * ty + Minv[1, 2] * tn + ncv
     out[5] = Minv[2, 0] * tx + Minv[2, 1] * ty + Minv[2, 2] * tn
-    c, s = math.cos(psi), math.sin(psi)
     out[0] = c * u - s * v
     out[1] = s * u + c * v
     out[2] = r

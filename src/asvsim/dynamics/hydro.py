@@ -6,7 +6,7 @@ and return the *force* C(nu_r) nu_r or D(nu_r) nu_r (N, N, N m); the dynamics su
 
 from __future__ import annotations
 
-from ._jit import njit
+from ._jit import njit_inline as njit
 
 
 @njit

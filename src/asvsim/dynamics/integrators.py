@@ -89,6 +89,6 @@ def integrate_batch(model, method, X, CMD, ENV, M, Minv, damp, thr, geo, coef, t
                       k4)
                 for j in range(size):
                     x[j] += dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
-            if wrap:
-                x[2] = math.atan2(math.sin(x[2]), math.cos(x[2]))
+            if wrap and (x[2] > math.pi or x[2] <= -math.pi):
+                x[2] = math.pi - (math.pi - x[2]) % (2.0 * math.pi)
             t += dt

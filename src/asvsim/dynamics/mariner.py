@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from ._jit import njit_inline as njit
 from .kinematics import world_to_body
 from .wind import wind_force_load, wind_load
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from ._jit import njit_inline as njit
 
 
 @njit
@@ -24,8 +24,12 @@ def thruster_force(
     """
     force = s * max_thrust if s >= 0.0 else s * (-min_thrust)
     theta = (a - 0.5) * 2.0 * max_angle
-    fx = force * math.cos(theta)
-    fy = force * math.sin(theta)
+    if theta == 0.0:  # fixed or centred unit: skip the trigonometry
+        fx = force
+        fy = 0.0
+    else:
+        fx = force * math.cos(theta)
+        fy = force * math.sin(theta)
     if paper_yaw_arm:
         n = x_m * fy - y_m * fx
     else:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from ._jit import njit
+from ._jit import njit_inline as njit
 
 RHO_AIR = 1.225
 """Air density at 15 degC, sea level, kg/m^3."""
