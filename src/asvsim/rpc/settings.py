@@ -148,6 +148,7 @@ class SensorSettings:
     enabled: bool = False
     mount: MountPose = field(default_factory=MountPose)
     params: LidarSettings | GpsSettings | ImuSettings | None = None
+    block: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -330,7 +331,7 @@ class _Reader:
 
 def _range_text(lo: float | None, hi: float | None, strict_lo: bool) -> str:
     if lo is not None and hi is not None:
-        return f" in [{lo:g}, {hi:g}]"
+        return f" in {'(' if strict_lo else '['}{lo:g}, {hi:g}]"
     if lo is not None:
         return f" {'>' if strict_lo else '>='} {lo:g}"
     if hi is not None:
@@ -494,7 +495,12 @@ def _sensor(name: str, obj: Any, path: str, notes: dict[str, list[str]]) -> Sens
             accel_bias_stability=r.number("AccelBiasStability", 36.0, lo=0.0),
         )
     return SensorSettings(
-        name=name, sensor_type=stype, enabled=r.boolean("Enabled", False), mount=_mount(r), params=params
+        name=name,
+        sensor_type=stype,
+        enabled=r.boolean("Enabled", False),
+        mount=_mount(r),
+        params=params,
+        block=dict(obj),
     )
 
 
