@@ -81,9 +81,12 @@ vec3 tonemap(vec3 c) {
 }
 """
 
-_MESH_FS = """
+_MESH_FS = (
+    """
 #version 330
-""" + _COMMON_FS + """
+"""
+    + _COMMON_FS
+    + """
 uniform float u_ambient;
 in vec3 v_pos;
 in vec3 v_normal;
@@ -108,6 +111,7 @@ void main() {
     o_normal = vec4(n, 0.0);
 }
 """
+)
 
 _BG_VS = """
 #version 330
@@ -115,9 +119,12 @@ in vec2 in_xy;
 void main() { gl_Position = vec4(in_xy, 0.0, 1.0); }
 """
 
-_BG_FS = """
+_BG_FS = (
+    """
 #version 330
-""" + _COMMON_FS + """
+"""
+    + _COMMON_FS
+    + """
 uniform vec3 u_right;
 uniform vec3 u_down;
 uniform vec4 u_intr;        // f, cx, cy, image height (pixels)
@@ -180,6 +187,7 @@ void main() {
     }
 }
 """
+)
 
 
 @dataclass(frozen=True)
@@ -222,13 +230,13 @@ class Lighting:
         day = float(np.clip(math.sin(elev) * 4.0 + 0.3, 0.0, 1.0))
         low = float(np.clip(1.0 - abs(math.sin(elev)) * 4.0, 0.0, 1.0)) * (1.0 if elev > -0.2 else 0.0)
         night = (0.01, 0.015, 0.03)
-        sun_c = tuple(day * (a * (1 - low) + b * low) for a, b in zip((1.0, 0.96, 0.9), (1.0, 0.55, 0.3),
-                                                                       strict=True))
+        sun_c = tuple(day * (a * (1 - low) + b * low) for a, b in zip((1.0, 0.96, 0.9), (1.0, 0.55, 0.3), strict=True))
         zen = tuple(n + day * (a - n) for a, n in zip((0.25, 0.45, 0.85), night, strict=True))
-        hor = tuple(n + day * (a * (1 - low) + b * low - n)
-                    for a, b, n in zip((0.75, 0.82, 0.9), (0.95, 0.6, 0.4), night, strict=True))
-        return Lighting(sun_dir_n=sun, sun_color=sun_c, zenith_color=zen, horizon_color=hor,
-                        visibility_m=visibility_m)
+        hor = tuple(
+            n + day * (a * (1 - low) + b * low - n)
+            for a, b, n in zip((0.75, 0.82, 0.9), (0.95, 0.6, 0.4), night, strict=True)
+        )
+        return Lighting(sun_dir_n=sun, sun_color=sun_c, zenith_color=zen, horizon_color=hor, visibility_m=visibility_m)
 
 
 @dataclass(frozen=True)
@@ -315,8 +323,9 @@ class Renderer:
         backend: moderngl context backend; "egl" (headless, default) or None (the platform default).
     """
 
-    def __init__(self, width: int, height: int, origin_n: np.ndarray | None = None,
-                 backend: str | None = "egl") -> None:
+    def __init__(
+        self, width: int, height: int, origin_n: np.ndarray | None = None, backend: str | None = "egl"
+    ) -> None:
         import moderngl
 
         for name, val in (("width", width), ("height", height)):
@@ -397,11 +406,15 @@ class Renderer:
         proj[3, 2] = -1.0
         mvp = proj @ view_m
         common = {
-            "u_cam": tuple(cam), "u_fwd": tuple(fwd), "u_sun": tuple(np.asarray(light.sun_dir_n) /
-                                                                    np.linalg.norm(light.sun_dir_n)),
-            "u_sun_color": light.sun_color, "u_zenith": light.zenith_color,
-            "u_horizon": light.horizon_color, "u_extinction": 3.912 / light.visibility_m,
-            "u_time": float(time_s), "u_water_color": light.water_color,
+            "u_cam": tuple(cam),
+            "u_fwd": tuple(fwd),
+            "u_sun": tuple(np.asarray(light.sun_dir_n) / np.linalg.norm(light.sun_dir_n)),
+            "u_sun_color": light.sun_color,
+            "u_zenith": light.zenith_color,
+            "u_horizon": light.horizon_color,
+            "u_extinction": 3.912 / light.visibility_m,
+            "u_time": float(time_s),
+            "u_water_color": light.water_color,
         }
         for prog in (self._mesh_prog, self._bg_prog):
             for k, val in common.items():
@@ -440,8 +453,9 @@ class Renderer:
             `RenderOutput` with the requested arrays (others None), top row first.
         """
         if (view.width, view.height) != (self.width, self.height):
-            raise ValueError(f"view size {view.width}x{view.height} differs from the renderer's "
-                             f"{self.width}x{self.height}")
+            raise ValueError(
+                f"view size {view.width}x{view.height} differs from the renderer's {self.width}x{self.height}"
+            )
         bad = set(outputs) - {"rgb", "ids", "depth", "normals"}
         if bad:
             raise ValueError(f"outputs must be among rgb, ids, depth, normals; got {sorted(bad)}")

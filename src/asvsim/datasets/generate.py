@@ -1,0 +1,664 @@
+"""Labelled dataset generation (`asvsim dataset`): resumable, crash-safe, sharded, deterministic.
+
+A vessel (the ego) sails through a scenario, on its path or at random poses, among traffic vessels
+and buoys; every frame gets a camera capture (RGB, depth, segmentation), automatic labels, and, when
+the sensors are available, a LiDAR scan with labels and a radar image.
+
+Determinism: everything frame k shows is a pure function of (seed, k) (its random draws come from
+`numpy.random.default_rng(SeedSequence([seed, 2, k]))`, buoys from `[seed, 1]`), so the frames can be
+made in any order, by any number of processes or Ray workers, and the dataset's bytes are the same.
+
+Layout of DIR (frame k is named `{k:06d}`):
+
+    config.json                     the generation arguments (a resumed run must match them)
+    rgb/k.png                       Scene image, RGB uint8
+    depth/k.png                     planar depth, uint16 centimetres (65535: sky / beyond 655.34 m)
+    segmentation/k.png              segmentation colours (colour map row = segmentation id)
+    instance/k.png                  segmentation ids, uint16 (0 sky, 1 water, object i -> i + 2)
+    semantic/k.png                  `SemanticClass` per pixel, uint8
+    lidar/k.npz, lidar/k.ply        LiDAR returns (sensor frame) with instance ids / classes
+    radar/k.png                     radar image (when `asvsim.sensors` provides a radar)
+    yolo/k.txt                      YOLO boxes: class cx cy w h (normalised)
+    labels/k.json                   everything else of the frame; written last (= frame done)
+    annotations/coco.json           COCO instances (boxes + RLE masks) of all frames
+    yolo/classes.txt                YOLO class names, one per line
+    segmentation_colormap_list.csv  ObjectName,R,G,B per segmentation id (as ASVSim's script)
+    nav.csv                         per-frame ego pose / velocity rows (GNSS/IMU ground truth)
+    manifest.json                   seed, scenario, version, config, sha256 of every file
+
+Crash safety: each file is written atomically (`asvsim.datasets.io.atomic_write`); a frame counts as
+done when its labels JSON exists, and a resumed run re-makes the frames that are not done (their
+files come out identical) and re-merges the summary files.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+import numpy as np
+import shapely
+from shapely.geometry import Point, Polygon
+
+from asvsim.datasets.io import (
+    atomic_write,
+    atomic_write_json,
+    encode_npz,
+    encode_ply,
+    encode_png,
+    remove_temporaries,
+    sha256_file,
+)
+from asvsim.datasets.scenarios import load_scenario
+from asvsim.sensors.camera import (
+    SEG_OBJECT_OFFSET,
+    CameraConfig,
+    CameraRig,
+    default_vessel_cameras,
+    resolve_camera_name,
+    segmentation_colormap,
+    segmentation_names,
+)
+from asvsim.sensors.camera_labels import Box3D, box3d_from_mesh, boxes_from_ids, project_points
+from asvsim.sensors.camera_render import Lighting
+from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh
+
+FORMAT = "asvsim-dataset/1"
+POSE_MODES = ("random", "path")
+FRAME_FILES = ("rgb", "depth", "segmentation", "instance", "semantic")
+
+
+def _class_names() -> list[str]:
+    return [c.name.lower() for c in SemanticClass]
+
+
+@dataclass(frozen=True)
+class DatasetConfig:
+    """What `asvsim dataset` makes (validated on construction; the `--flags` in brackets).
+
+    Attributes:
+        scenario: scenario spec (`pcg:SEED[:SEGMENTS]`, an environment name or file) [--scenario].
+        frames: number of frames, >= 1 [--frames].
+        seed: seed of every random choice [--seed].
+        camera: camera name or alias of the ego's five cameras (front_center = "0", ...) [--camera].
+        width, height: image size, pixels [--width, --height].
+        fov_deg: horizontal field of view, degrees, in (0, 180) [--fov].
+        poses: "random" (a random free-water pose per frame) or "path" (sail the scenario's path at
+            `speed_mps`, one frame every `frame_dt_s`) [--poses].
+        vessel: ego vessel type (the vessel registry's name) [--vessel].
+        traffic: traffic vessels placed in the camera's view per frame, >= 0 [--traffic].
+        buoys: buoys added to the world, >= 0 [--buoys].
+        frame_dt_s: simulated seconds between frames, > 0.
+        speed_mps: ego speed along the path, m/s, > 0.
+        time_of_day_h: local solar time, hours in [0, 24) [--time-of-day].
+        visibility_m: fog visibility, metres, > 0 [--visibility].
+        lidar: also write LiDAR scans (when `asvsim.sensors.lidar` is available) [--no-lidar].
+        radar: also write radar images (when `asvsim.sensors` provides a radar) [--no-radar].
+        box_classes: semantic classes that get 2-D/3-D boxes, COCO and YOLO labels [--box-classes].
+    """
+
+    scenario: str
+    frames: int
+    seed: int = 0
+    camera: str = "front_center"
+    width: int = 640
+    height: int = 480
+    fov_deg: float = 90.0
+    poses: str = "random"
+    vessel: str = "milliampere"
+    traffic: int = 3
+    buoys: int = 8
+    frame_dt_s: float = 1.0
+    speed_mps: float = 2.0
+    time_of_day_h: float = 11.0
+    visibility_m: float = 8000.0
+    lidar: bool = True
+    radar: bool = True
+    box_classes: tuple[str, ...] = ("vessel", "buoy")
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "box_classes", tuple(self.box_classes))
+        object.__setattr__(self, "camera", resolve_camera_name(self.camera))
+        ints = {"frames": 1, "traffic": 0, "buoys": 0, "width": 1, "height": 1}
+        for name, lo in ints.items():
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+                raise ValueError(f"dataset {name} must be an integer >= {lo}, got {v!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
+            raise ValueError(f"dataset seed must be an integer >= 0, got {self.seed!r}")
+        if self.poses not in POSE_MODES:
+            raise ValueError(f"dataset poses must be one of {POSE_MODES}, got {self.poses!r}")
+        if not 0.0 < self.fov_deg < 180.0:
+            raise ValueError(f"dataset fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
+        for name in ("frame_dt_s", "speed_mps", "visibility_m"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"dataset {name} must be > 0, got {getattr(self, name)!r}")
+        if not 0.0 <= self.time_of_day_h < 24.0:
+            raise ValueError(f"dataset time_of_day_h must be in [0, 24) hours, got {self.time_of_day_h!r}")
+        if self.camera not in {c.name for c in default_vessel_cameras()}:
+            raise ValueError(
+                f"dataset camera must be one of front_center (0), front_right (1), front_left "
+                f"(2), bottom_center (3), back_center (4); got {self.camera!r}"
+            )
+        bad = [c for c in self.box_classes if c not in _class_names()]
+        if bad:
+            raise ValueError(f"dataset box_classes: unknown {bad}; allowed: {_class_names()}")
+
+    def to_json(self) -> dict:
+        """JSON-able dict of the fields."""
+        d = asdict(self)
+        d["box_classes"] = list(self.box_classes)
+        return d
+
+    @staticmethod
+    def from_json(d: dict) -> DatasetConfig:
+        """Inverse of `to_json` (unknown keys are an error naming them)."""
+        names = {f.name for f in fields(DatasetConfig)}
+        unknown = sorted(set(d) - names)
+        if unknown:
+            raise ValueError(f"dataset config: unknown keys {unknown}")
+        return DatasetConfig(**{**d, "box_classes": tuple(d.get("box_classes", ("vessel", "buoy")))})
+
+
+# --------------------------------------------------------------------------------------------
+# The world a worker renders
+
+
+@dataclass(frozen=True)
+class Traffic:
+    """One traffic vessel in one frame: hull size (m) and pose eta = (x, y, psi)."""
+
+    length_m: float
+    beam_m: float
+    height_m: float
+    draft_m: float
+    eta_n: tuple[float, float, float]
+
+
+def _circle(c: np.ndarray, r: float, n: int = 12) -> np.ndarray:
+    a = np.arange(n) * (2 * math.pi / n)
+    return np.c_[c[0] + r * np.cos(a), c[1] + r * np.sin(a)]
+
+
+def _sample_in(poly, rng: np.random.Generator, tries: int = 200) -> np.ndarray | None:  # noqa: ANN001
+    """A uniform point of a (multi)polygon by rejection in its bounds (None after `tries`)."""
+    if poly.is_empty:
+        return None
+    x0, y0, x1, y1 = poly.bounds
+    shapely.prepare(poly)
+    for _ in range(tries):
+        p = rng.uniform([x0, y0], [x1, y1])
+        if poly.contains(Point(p)):
+            return p
+    return None
+
+
+def _hull_polygon(length: float, beam: float, eta: np.ndarray) -> Polygon:
+    c, s = math.cos(eta[2]), math.sin(eta[2])
+    box = np.array([[0.5, 0.5], [0.5, -0.5], [-0.5, -0.5], [-0.5, 0.5]]) * [length, beam]
+    return Polygon(np.c_[eta[0] + c * box[:, 0] - s * box[:, 1], eta[1] + s * box[:, 0] + c * box[:, 1]])
+
+
+class DatasetWorld:
+    """Everything one worker needs to make frames of a `DatasetConfig` (built once per process)."""
+
+    def __init__(self, cfg: DatasetConfig) -> None:
+        self.cfg = cfg
+        sw = load_scenario(cfg.scenario)
+        scene = sw.scene
+        self.path_n = sw.path_n
+        if cfg.poses == "path" and (self.path_n is None or len(self.path_n) < 2):
+            raise ValueError(f"dataset poses 'path': scenario {cfg.scenario!r} has no path; use poses 'random'")
+        from asvsim.vessels import get_vessel
+
+        vp = get_vessel(cfg.vessel)
+        self.ego_length, self.ego_beam, self.ego_draft = float(vp.length_m), float(vp.beam_m), float(vp.draft_m)
+        self.mast_m = max(2.0, 0.08 * self.ego_length)
+        self.ego_height = 0.5 * self.mast_m
+        # Buoys: fixed for the whole dataset.
+        water = scene.free_water(0.0)
+        rng_b = np.random.default_rng(np.random.SeedSequence([cfg.seed, 1]))
+        inner = water.buffer(-3.0)
+        buoys, placed = [], []
+        for j in range(cfg.buoys):
+            for _ in range(20):
+                p = _sample_in(inner, rng_b)
+                if p is None:
+                    break
+                if all(np.hypot(*(p - q)) > 6.0 for q in placed):
+                    placed.append(p)
+                    buoys.append(
+                        SceneObject(0, f"Buoy_{j:02d}", SemanticClass.BUOY, _circle(p, 0.5), z_top=-1.4, z_bottom=0.8)
+                    )
+                    break
+        scene = scene.with_objects(buoys)
+        self.scene = scene
+        n = len(scene.objects)
+        self.ego_index = n
+        ego = SceneObject(n, cfg.vessel, SemanticClass.VESSEL, static=False)
+        traffic = [
+            SceneObject(n + 1 + j, f"Vessel_{j:02d}", SemanticClass.VESSEL, static=False) for j in range(cfg.traffic)
+        ]
+        self.objects: list[SceneObject] = list(scene.objects) + [ego] + traffic
+        self.static_mesh = scene.static_mesh()
+        self.free_water = scene.free_water(0.0)
+        self.ego_area = self.free_water.buffer(-0.75 * self.ego_length)
+        shapely.prepare(self.free_water)
+        cams = {
+            c.name: c
+            for c in default_vessel_cameras(
+                cfg.width, cfg.height, math.radians(cfg.fov_deg), self.ego_length, self.mast_m
+            )
+        }
+        self.camera: CameraConfig = cams[cfg.camera]
+        self.lighting = Lighting.at(cfg.time_of_day_h, cfg.visibility_m)
+        self.rig = CameraRig(self.static_mesh, self.objects, [self.camera], self.lighting)
+        self.static_boxes3d: dict[int, Box3D] = {}
+        for i, o in enumerate(scene.objects):
+            if o.semantic.name.lower() in cfg.box_classes:
+                b = box3d_from_mesh(self.static_mesh, i)
+                if b is not None:
+                    self.static_boxes3d[i] = b
+        self._lidar = self._make_lidar() if cfg.lidar else None
+
+    def _make_lidar(self):  # noqa: ANN202
+        try:
+            from asvsim.sensors.frames import SensorMount
+            from asvsim.sensors.lidar import Lidar
+            from asvsim.sensors.lidar_cfg import LidarCfg
+            from asvsim.sensors.raycast import SceneCaster
+        except ImportError:
+            return None
+        lidar = Lidar(LidarCfg(mount=SensorMount(p_bs_b=(0.0, 0.0, -self.mast_m))))
+        return lidar, SceneCaster(self.static_mesh)
+
+    # --- frame state (pure functions of seed and k) ------------------------------------------
+    def ego_pose(self, k: int, rng: np.random.Generator) -> np.ndarray:
+        """Ego eta (x, y, psi) of frame k."""
+        cfg = self.cfg
+        if cfg.poses == "path":
+            seg = np.diff(self.path_n, axis=0)
+            seg_len = np.hypot(seg[:, 0], seg[:, 1])
+            total = float(seg_len.sum())
+            s = (k * cfg.frame_dt_s * cfg.speed_mps) % (2 * total)
+            back = s > total
+            s = 2 * total - s if back else s
+            i = int(min(np.searchsorted(np.cumsum(seg_len), s, side="right"), len(seg) - 1))
+            s0 = float(np.sum(seg_len[:i]))
+            p = self.path_n[i] + seg[i] * ((s - s0) / seg_len[i])
+            psi = math.atan2(seg[i, 1], seg[i, 0]) + (math.pi if back else 0.0)
+            return np.array([p[0], p[1], math.remainder(psi, 2 * math.pi)])
+        p = _sample_in(self.ego_area if not self.ego_area.is_empty else self.free_water, rng, 1000)
+        if p is None:
+            raise ValueError(f"scenario {cfg.scenario!r}: no free water for a {self.ego_length} m vessel")
+        return np.array([p[0], p[1], rng.uniform(-math.pi, math.pi)])
+
+    def traffic(self, ego: np.ndarray, rng: np.random.Generator) -> list[Traffic | None]:
+        """Traffic vessels of a frame, placed in the camera's view (None: no room found)."""
+        cfg = self.cfg
+        out: list[Traffic | None] = []
+        taken = [_hull_polygon(self.ego_length, self.ego_beam, ego).buffer(2.0)]
+        cam_heading = ego[2] + self.camera.rpy_rad[2]
+        half_fov = math.radians(cfg.fov_deg) * 0.45
+        for _ in range(cfg.traffic):
+            length = float(rng.uniform(5.0, 25.0))
+            beam = length / float(rng.uniform(3.0, 4.5))
+            height = float(rng.uniform(1.5, 5.0))
+            placed = None
+            for _try in range(60):
+                r = float(rng.uniform(max(10.0, length), 120.0))
+                b = cam_heading + float(rng.uniform(-half_fov, half_fov))
+                # Half of the tries sail along the camera's line of sight (fits narrow channels).
+                psi = b + (
+                    rng.choice([0.0, math.pi]) + rng.normal(0.0, 0.2) if _try % 2 else rng.uniform(-math.pi, math.pi)
+                )
+                eta = np.array([ego[0] + r * math.cos(b), ego[1] + r * math.sin(b), math.remainder(psi, 2 * math.pi)])
+                poly = _hull_polygon(length, beam, eta)
+                if self.free_water.contains(poly) and not any(poly.intersects(t) for t in taken):
+                    taken.append(poly.buffer(1.0))
+                    placed = Traffic(length, beam, height, 0.1 * length**0.8, tuple(float(x) for x in eta))
+                    break
+            out.append(placed)
+        return out
+
+    def dynamic_mesh(self, ego: np.ndarray, traffic: Sequence[Traffic | None]) -> TriangleMesh:
+        """Hull meshes of the ego and the traffic (object indices into `objects`)."""
+        meshes = [hull_mesh(self.ego_length, self.ego_beam, self.ego_height, ego, self.ego_draft, self.ego_index)]
+        for j, t in enumerate(traffic):
+            if t is not None:
+                meshes.append(
+                    hull_mesh(t.length_m, t.beam_m, t.height_m, np.asarray(t.eta_n), t.draft_m, self.ego_index + 1 + j)
+                )
+        return TriangleMesh.concatenate(meshes)
+
+    # --- making a frame ---------------------------------------------------------------------
+    def make_frame(self, k: int) -> dict[str, bytes]:
+        """All files of frame k: {relative path: bytes}; the labels JSON is the last item."""
+        cfg = self.cfg
+        rng = np.random.default_rng(np.random.SeedSequence([cfg.seed, 2, k]))
+        t = k * cfg.frame_dt_s
+        ego = self.ego_pose(k, rng)
+        traffic = self.traffic(ego, rng)
+        dyn = self.dynamic_mesh(ego, traffic)
+        data = self.rig.capture(self.camera.name, ego, time_s=t, dynamic_mesh=dyn, image_types=(0, 1, 5))
+        name = f"{k:06d}"
+        ids = data.ids
+        depth = data.depth_planar
+        sem_table = np.array(
+            [int(SemanticClass.SKY), int(SemanticClass.WATER)] + [int(o.semantic) for o in self.objects], dtype=np.uint8
+        )
+        depth_cm = np.where(np.isfinite(depth), np.round(depth.astype(np.float64) * 100.0), 65535.0)
+        files: dict[str, bytes] = {
+            f"rgb/{name}.png": encode_png(data.rgb),
+            f"depth/{name}.png": encode_png(np.clip(depth_cm, 0, 65535).astype(np.uint16)),
+            f"segmentation/{name}.png": encode_png(segmentation_colormap(len(self.objects) + 2)[ids]),
+            f"instance/{name}.png": encode_png(ids.astype(np.uint16)),
+            f"semantic/{name}.png": encode_png(sem_table[ids]),
+        }
+        # 2-D boxes of the labelled classes, masks as COCO RLE.
+        from pycocotools import mask as mask_util
+
+        want = set(cfg.box_classes)
+        boxes = []
+        names = segmentation_names(self.objects)
+        yolo = []
+        cls_names = _class_names()
+        for b in boxes_from_ids(ids, depth):
+            oi = b.seg_id - SEG_OBJECT_OFFSET
+            obj = self.objects[oi]
+            cname = obj.semantic.name.lower()
+            if cname not in want:
+                continue
+            rle = mask_util.encode(np.asfortranarray((ids == b.seg_id).astype(np.uint8)))
+            box = {
+                "seg_id": b.seg_id,
+                "name": names[b.seg_id],
+                "class": cname,
+                "class_id": int(obj.semantic),
+                "bbox_xyxy": [b.x1, b.y1, b.x2, b.y2],
+                "area_px": b.area_px,
+                "distance_m": _finite(b.distance_m),
+                "mask_distance_m": _finite(b.mask_distance_m),
+                "rle": {"size": [int(s) for s in rle["size"]], "counts": rle["counts"].decode()},
+            }
+            b3 = self._box3d(oi, traffic)
+            if b3 is not None:
+                uv, dz = project_points(data.view, np.asarray(b3.center_n))
+                box["box3d"] = {
+                    "center_n": list(b3.center_n),
+                    "size_lwh": list(b3.size),
+                    "yaw": b3.yaw,
+                    "center_uv": [float(uv[0, 0]), float(uv[0, 1])],
+                    "center_depth_m": float(dz[0]),
+                }
+            boxes.append(box)
+            x, y, w, h = b.xywh
+            yolo.append(
+                f"{cls_names.index(cname)} {(x + w / 2) / cfg.width:.6f} {(y + h / 2) / cfg.height:.6f} "
+                f"{w / cfg.width:.6f} {h / cfg.height:.6f}"
+            )
+        files[f"yolo/{name}.txt"] = ("\n".join(yolo) + ("\n" if yolo else "")).encode()
+        lidar_info = self._lidar_files(name, ego, dyn, t, files)
+        u = cfg.speed_mps if cfg.poses == "path" else 0.0
+        labels = {
+            "frame": k,
+            "time_s": t,
+            "image": {"file_name": f"rgb/{name}.png", "width": cfg.width, "height": cfg.height},
+            "camera": {
+                "name": self.camera.name,
+                "fov_rad": self.camera.fov_rad,
+                "focal_px": data.view.focal_px,
+                "position_n": [float(x) for x in data.view.position_n],
+                "orientation_wxyz": [float(x) for x in data.orientation_wxyz],
+            },
+            "ego": {"name": cfg.vessel, "eta_n": [float(x) for x in ego], "nu_b": [u, 0.0, 0.0]},
+            "traffic": [None if tr is None else asdict(tr) for tr in traffic],
+            "boxes": boxes,
+            "lidar": lidar_info,
+        }
+        files[f"labels/{name}.json"] = (json.dumps(labels, sort_keys=True, indent=1) + "\n").encode()
+        return files
+
+    def _box3d(self, oi: int, traffic: Sequence[Traffic | None]) -> Box3D | None:
+        if oi in self.static_boxes3d:
+            return self.static_boxes3d[oi]
+        j = oi - self.ego_index - 1
+        if 0 <= j < len(traffic) and traffic[j] is not None:
+            tr = traffic[j]
+            zc = 0.5 * (tr.draft_m - tr.height_m)
+            return Box3D(
+                (tr.eta_n[0], tr.eta_n[1], zc), (tr.length_m, tr.beam_m, tr.height_m + tr.draft_m), tr.eta_n[2]
+            )
+        return None
+
+    def _lidar_files(self, name: str, ego: np.ndarray, dyn: TriangleMesh, t: float, files: dict) -> dict | None:
+        if self._lidar is None:
+            return None
+        from asvsim.sensors.frames import BodyPose
+
+        lidar, caster = self._lidar
+        caster.set_dynamic(dyn)
+        scan = lidar.measure(caster, BodyPose.from_eta(ego[None]), self.objects, time_s=t)
+        hit = scan.hit[0]
+        pts = scan.points_s[0][hit].astype(np.float32)
+        inst = scan.instance_id[0][hit].astype(np.int32)
+        sem = scan.semantic[0][hit].astype(np.uint8)
+        oi = scan.object_index[0][hit].astype(np.int32)
+        files[f"lidar/{name}.npz"] = encode_npz(points_s=pts, instance_id=inst, semantic=sem, object_index=oi)
+        files[f"lidar/{name}.ply"] = encode_ply(pts, oi)
+        return {
+            "points": int(hit.sum()),
+            "rays": int(hit.size),
+            "frame": "sensor (x fwd, y right, z down)",
+            "p_ns_n": [float(x) for x in scan.p_ns_n[0]],
+        }
+
+
+def _finite(x: float) -> float | None:
+    return float(x) if math.isfinite(x) else None
+
+
+# --------------------------------------------------------------------------------------------
+# Workers (one world per process, cached)
+
+_WORLDS: dict[str, DatasetWorld] = {}
+
+
+def _world_for(cfg_json: str) -> DatasetWorld:
+    if cfg_json not in _WORLDS:
+        _WORLDS.clear()
+        _WORLDS[cfg_json] = DatasetWorld(DatasetConfig.from_json(json.loads(cfg_json)))
+    return _WORLDS[cfg_json]
+
+
+def make_frames(cfg_json: str, out_dir: str, frames: Sequence[int]) -> list[int]:
+    """Make and write frames (worker entry point, also the Ray task body); returns the frames done."""
+    world = _world_for(cfg_json)
+    done = []
+    for k in frames:
+        for rel, data in world.make_frame(int(k)).items():
+            atomic_write(os.path.join(out_dir, rel), data)
+        done.append(int(k))
+    return done
+
+
+def frame_done(out_dir: str | os.PathLike, k: int) -> bool:
+    """True if frame k is complete (its labels JSON, written last, exists)."""
+    return os.path.exists(os.path.join(out_dir, "labels", f"{k:06d}.json"))
+
+
+def _chunks(items: list[int], size: int) -> list[list[int]]:
+    return [items[i : i + size] for i in range(0, len(items), size)]
+
+
+def _run_local(
+    cfg_json: str, out: str, todo: list[int], workers: int, chunk: int, progress: Callable[[int], None]
+) -> None:
+    if workers <= 1:
+        for c in _chunks(todo, chunk):
+            progress(len(make_frames(cfg_json, out, c)))
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+        futs = [ex.submit(make_frames, cfg_json, out, c) for c in _chunks(todo, chunk)]
+        for f in as_completed(futs):
+            progress(len(f.result()))
+
+
+def _run_ray(
+    cfg_json: str, out: str, todo: list[int], address: str, chunk: int, progress: Callable[[int], None]
+) -> None:
+    try:
+        import ray
+    except ImportError as exc:
+        raise ValueError("--ray needs the Ray package: pip install 'asvsim[ray]'") from exc
+    if not ray.is_initialized():
+        if address in ("local", ""):
+            ray.init(include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+    task = ray.remote(make_frames)
+    pending = [task.remote(cfg_json, out, c) for c in _chunks(todo, chunk)]
+    while pending:
+        ready, pending = ray.wait(pending, num_returns=1)
+        progress(len(ray.get(ready[0])))
+
+
+def generate_dataset(
+    cfg: DatasetConfig,
+    out_dir: str | os.PathLike,
+    workers: int = 1,
+    ray_address: str | None = None,
+    chunk: int = 4,
+    progress_bar: bool = True,
+) -> dict:
+    """Make (or resume) a dataset; returns the manifest.
+
+    Args:
+        cfg: what to make.
+        out_dir: the dataset folder; if it holds a dataset of the same config (frames may differ),
+            the missing frames are made and the summary files re-merged.
+        workers: local processes (>= 1) when `ray_address` is None.
+        ray_address: run the frame chunks as Ray tasks on this cluster ("local" starts one here).
+        chunk: frames per task.
+        progress_bar: show a tqdm bar on stderr.
+    """
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    cfg_path = out / "config.json"
+    if cfg_path.exists():
+        old = json.loads(cfg_path.read_text())
+        diff = sorted(k for k in set(old) | set(cfg.to_json()) if k != "frames" and old.get(k) != cfg.to_json().get(k))
+        if diff:
+            raise ValueError(
+                f"{out} holds a dataset made with other arguments ({', '.join(diff)} differ); "
+                "use another --out or the same arguments"
+            )
+    remove_temporaries(out)
+    atomic_write_json(cfg_path, cfg.to_json())
+    cfg_json = json.dumps(cfg.to_json(), sort_keys=True)
+    todo = [k for k in range(cfg.frames) if not frame_done(out, k)]
+    bar = None
+    if progress_bar:
+        from tqdm import tqdm
+
+        bar = tqdm(total=cfg.frames, initial=cfg.frames - len(todo), unit="frame", desc="dataset")
+
+    def progress(n: int) -> None:
+        if bar is not None:
+            bar.update(n)
+
+    try:
+        if todo:
+            if ray_address is not None:
+                _run_ray(cfg_json, str(out), todo, ray_address, chunk, progress)
+            else:
+                _run_local(cfg_json, str(out), todo, workers, chunk, progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    return merge_dataset(cfg, out)
+
+
+def merge_dataset(cfg: DatasetConfig, out_dir: str | os.PathLike) -> dict:
+    """Write the summary files (COCO, YOLO classes, colour-map CSV, nav CSV, manifest) from the
+    per-frame files; deterministic, so re-merging after a crash gives the same bytes."""
+    out = Path(out_dir)
+    cls_names = _class_names()
+    images, anns = [], []
+    nav = ["frame,time_s,x_n,y_n,psi_rad,u_mps,v_mps,r_radps"]
+    for k in range(cfg.frames):
+        lab = json.loads((out / "labels" / f"{k:06d}.json").read_text())
+        images.append(
+            {
+                "id": k + 1,
+                "file_name": lab["image"]["file_name"],
+                "width": lab["image"]["width"],
+                "height": lab["image"]["height"],
+            }
+        )
+        for b in lab["boxes"]:
+            x1, y1, x2, y2 = b["bbox_xyxy"]
+            anns.append(
+                {
+                    "id": len(anns) + 1,
+                    "image_id": k + 1,
+                    "category_id": b["class_id"],
+                    "bbox": [x1, y1, x2 - x1 + 1, y2 - y1 + 1],
+                    "area": b["area_px"],
+                    "iscrowd": 0,
+                    "segmentation": b["rle"],
+                    "attributes": {"name": b["name"], "distance_m": b["distance_m"]},
+                }
+            )
+        e = lab["ego"]
+        nav.append(",".join([str(k), repr(float(lab["time_s"]))] + [repr(float(x)) for x in e["eta_n"] + e["nu_b"]]))
+    coco = {
+        "info": {"description": f"asvsim dataset of {cfg.scenario}", "version": FORMAT},
+        "images": images,
+        "annotations": anns,
+        "categories": [
+            {"id": int(c), "name": c.name.lower(), "supercategory": "object"}
+            for c in SemanticClass
+            if c.name.lower() in cfg.box_classes
+        ],
+    }
+    atomic_write_json(out / "annotations" / "coco.json", coco)
+    atomic_write(out / "yolo" / "classes.txt", ("\n".join(cls_names) + "\n").encode())
+    atomic_write(out / "nav.csv", ("\n".join(nav) + "\n").encode())
+    seg = segmentation_names(_world_for(json.dumps(cfg.to_json(), sort_keys=True)).objects)
+    cmap = segmentation_colormap(len(seg))
+    rows = ["ObjectName,R,G,B"] + [f"{n},{c[0]},{c[1]},{c[2]}" for n, c in zip(seg, cmap.tolist(), strict=True)]
+    atomic_write(out / "segmentation_colormap_list.csv", ("\n".join(rows) + "\n").encode())
+    from asvsim import __version__
+
+    files = {}
+    for p in sorted(out.rglob("*")):
+        rel = p.relative_to(out).as_posix()
+        if p.is_file() and rel != "manifest.json" and not p.name.startswith("."):
+            files[rel] = sha256_file(p)
+    manifest = {
+        "format": FORMAT,
+        "asvsim_version": __version__,
+        "seed": cfg.seed,
+        "scenario": cfg.scenario,
+        "frames": cfg.frames,
+        "config": cfg.to_json(),
+        "files": files,
+    }
+    atomic_write_json(out / "manifest.json", manifest)
+    return manifest
+
+
+def iter_frames(out_dir: str | os.PathLike) -> Iterable[dict]:
+    """The labels of each finished frame of a dataset, in frame order."""
+    for p in sorted(Path(out_dir, "labels").glob("*.json")):
+        yield json.loads(p.read_text())
