@@ -237,7 +237,7 @@ def build_world(table: dict, where: str = "world", default_name: str = "world") 
             sw = f"{where}.shoals[{i}]"
             check_keys(s, SHOAL_KEYS, sw)
             d = number(s, "depth_m", sw, lo=0.0)
-            inside = shapely.contains_xy(Polygon(shape(s, sw)), gx, gy)
+            inside = shapely.intersects_xy(Polygon(shape(s, sw)), gx, gy)
             grid[inside] = np.minimum(grid[inside], d)
         depth_model = Bathymetry((x0, y0), cell, grid)
     return Scene(name, tuple(objects), water, depth_model, {"source": where})
