@@ -59,8 +59,12 @@ class ImageType(enum.IntEnum):
 
 
 SUPPORTED_IMAGE_TYPES = (
-    ImageType.SCENE, ImageType.DEPTH_PLANAR, ImageType.DEPTH_PERSPECTIVE, ImageType.DEPTH_VIS,
-    ImageType.SEGMENTATION, ImageType.SURFACE_NORMALS,
+    ImageType.SCENE,
+    ImageType.DEPTH_PLANAR,
+    ImageType.DEPTH_PERSPECTIVE,
+    ImageType.DEPTH_VIS,
+    ImageType.SEGMENTATION,
+    ImageType.SURFACE_NORMALS,
 )
 
 # Canonical camera name -> aliases (reference rpc-api §3.2).
@@ -82,8 +86,14 @@ def resolve_camera_name(name: str) -> str:
 
 
 def _rot_rpy(roll: float, pitch: float, yaw: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
-                              math.cos(yaw), math.sin(yaw))
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(roll),
+        math.sin(roll),
+        math.cos(pitch),
+        math.sin(pitch),
+        math.cos(yaw),
+        math.sin(yaw),
+    )
     rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
     ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
@@ -124,11 +134,11 @@ class CameraConfig:
         for fname in ("p_sensor_b", "rpy_rad"):
             val = np.asarray(getattr(self, fname), dtype=float)
             if val.shape != (3,) or not np.all(np.isfinite(val)):
-                raise ValueError(
-                    f"CameraConfig.{fname} must be 3 finite numbers, got {getattr(self, fname)!r}")
+                raise ValueError(f"CameraConfig.{fname} must be 3 finite numbers, got {getattr(self, fname)!r}")
         if not 0.0 < self.near_m < self.far_m:
-            raise ValueError(f"CameraConfig.near_m/far_m must satisfy 0 < near_m < far_m, got "
-                             f"{self.near_m!r}, {self.far_m!r}")
+            raise ValueError(
+                f"CameraConfig.near_m/far_m must satisfy 0 < near_m < far_m, got {self.near_m!r}, {self.far_m!r}"
+            )
 
     @staticmethod
     def from_settings(name: str, cam: dict, capture: dict | None = None) -> CameraConfig:
@@ -154,13 +164,24 @@ class CameraConfig:
 
     def with_resolution(self, width: int, height: int, fov_rad: float | None = None) -> CameraConfig:
         """A copy with another resolution (and optionally FOV)."""
-        return CameraConfig(self.name, width, height, self.fov_rad if fov_rad is None else fov_rad,
-                            self.p_sensor_b, self.rpy_rad, self.near_m, self.far_m)
+        return CameraConfig(
+            self.name,
+            width,
+            height,
+            self.fov_rad if fov_rad is None else fov_rad,
+            self.p_sensor_b,
+            self.rpy_rad,
+            self.near_m,
+            self.far_m,
+        )
 
 
 def default_vessel_cameras(
-    width: int = 256, height: int = 144, fov_rad: float = math.pi / 2,
-    length_m: float = 5.0, mast_height_m: float = 2.0,
+    width: int = 256,
+    height: int = 144,
+    fov_rad: float = math.pi / 2,
+    length_m: float = 5.0,
+    mast_height_m: float = 2.0,
 ) -> tuple[CameraConfig, ...]:
     """ASVSim's five built-in vessel cameras for a hull of `length_m`.
 
@@ -380,17 +401,21 @@ def _check_image_type(image_type: int) -> ImageType:
     try:
         it = ImageType(int(image_type))
     except (ValueError, TypeError) as exc:
-        raise ValueError(
-            f"image_type must be one of {[int(t) for t in ImageType]}, got {image_type!r}") from exc
+        raise ValueError(f"image_type must be one of {[int(t) for t in ImageType]}, got {image_type!r}") from exc
     if it not in SUPPORTED_IMAGE_TYPES:
-        raise ValueError(f"image_type {int(it)} ({it.name}) is not rendered; supported: "
-                         f"{[int(t) for t in SUPPORTED_IMAGE_TYPES]}")
+        raise ValueError(
+            f"image_type {int(it)} ({it.name}) is not rendered; supported: {[int(t) for t in SUPPORTED_IMAGE_TYPES]}"
+        )
     return it
 
 
 _OUTPUTS_FOR_TYPE = {
-    ImageType.SCENE: "rgb", ImageType.DEPTH_PLANAR: "depth", ImageType.DEPTH_PERSPECTIVE: "depth",
-    ImageType.DEPTH_VIS: "depth", ImageType.SEGMENTATION: "ids", ImageType.SURFACE_NORMALS: "normals",
+    ImageType.SCENE: "rgb",
+    ImageType.DEPTH_PLANAR: "depth",
+    ImageType.DEPTH_PERSPECTIVE: "depth",
+    ImageType.DEPTH_VIS: "depth",
+    ImageType.SEGMENTATION: "ids",
+    ImageType.SURFACE_NORMALS: "normals",
 }
 
 
@@ -491,9 +516,11 @@ class CameraRig:
             ids, alb = mesh_ids_albedo(dynamic_mesh, self.objects if objects is None else objects)
             dyn = (dynamic_mesh, ids, alb)
         out: RenderOutput = self._renderer(view.width, view.height).render(
-            view, dyn, lighting or self.lighting, time_s, SEG_WATER, SEG_SKY, outs)
-        return CameraData(resolve_camera_name(name), float(time_s), view, out.rgb, out.depth_planar,
-                          out.ids, out.normals_n)
+            view, dyn, lighting or self.lighting, time_s, SEG_WATER, SEG_SKY, outs
+        )
+        return CameraData(
+            resolve_camera_name(name), float(time_s), view, out.rgb, out.depth_planar, out.ids, out.normals_n
+        )
 
     def release(self) -> None:
         """Free the GL contexts."""

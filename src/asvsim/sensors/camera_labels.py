@@ -82,13 +82,13 @@ def boxes_from_ids(
     for k, s, c in zip(uniq.tolist(), starts.tolist(), counts.tolist(), strict=True):
         if k in excl:
             continue
-        rows, cols = rows_all[s:s + c], cols_all[s:s + c]
+        rows, cols = rows_all[s : s + c], cols_all[s : s + c]
         x1, x2, y1, y2 = int(cols.min()), int(cols.max()), int(rows.min()), int(rows.max())
         if min_extent and not (x1 < x2 and y1 < y2):
             continue
         if depth is not None:
-            dist = float(np.min(depth[y1:y2 + 1, x1:x2 + 1]))
-            mdist = float(np.min(np.asarray(depth).ravel()[order[s:s + c]]))
+            dist = float(np.min(depth[y1 : y2 + 1, x1 : x2 + 1]))
+            mdist = float(np.min(np.asarray(depth).ravel()[order[s : s + c]]))
         else:
             dist = mdist = float("inf")
         out.append(Box2D(k, x1, y1, x2, y2, c, dist, mdist))

@@ -18,9 +18,7 @@ def rotation_from_euler(roll: np.ndarray | float, pitch: np.ndarray | float, yaw
 
     `R @ v_b` expresses a body-frame vector in the parent (world) frame.
     """
-    roll, pitch, yaw = np.broadcast_arrays(
-        np.asarray(roll, float), np.asarray(pitch, float), np.asarray(yaw, float)
-    )
+    roll, pitch, yaw = np.broadcast_arrays(np.asarray(roll, float), np.asarray(pitch, float), np.asarray(yaw, float))
     cr, sr = np.cos(roll), np.sin(roll)
     cp, sp = np.cos(pitch), np.sin(pitch)
     cy, sy = np.cos(yaw), np.sin(yaw)
@@ -48,20 +46,44 @@ def quaternion_from_rotation(r: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore", divide="ignore"):
         s0 = np.sqrt(np.maximum(1.0 + tr, 0.0)) * 2.0
         q0 = np.stack(
-            [0.25 * s0, (r[..., 2, 1] - r[..., 1, 2]) / s0, (r[..., 0, 2] - r[..., 2, 0]) / s0,
-             (r[..., 1, 0] - r[..., 0, 1]) / s0], axis=-1)
+            [
+                0.25 * s0,
+                (r[..., 2, 1] - r[..., 1, 2]) / s0,
+                (r[..., 0, 2] - r[..., 2, 0]) / s0,
+                (r[..., 1, 0] - r[..., 0, 1]) / s0,
+            ],
+            axis=-1,
+        )
         s1 = np.sqrt(np.maximum(1.0 + r[..., 0, 0] - r[..., 1, 1] - r[..., 2, 2], 0.0)) * 2.0
         q1 = np.stack(
-            [(r[..., 2, 1] - r[..., 1, 2]) / s1, 0.25 * s1, (r[..., 0, 1] + r[..., 1, 0]) / s1,
-             (r[..., 0, 2] + r[..., 2, 0]) / s1], axis=-1)
+            [
+                (r[..., 2, 1] - r[..., 1, 2]) / s1,
+                0.25 * s1,
+                (r[..., 0, 1] + r[..., 1, 0]) / s1,
+                (r[..., 0, 2] + r[..., 2, 0]) / s1,
+            ],
+            axis=-1,
+        )
         s2 = np.sqrt(np.maximum(1.0 + r[..., 1, 1] - r[..., 0, 0] - r[..., 2, 2], 0.0)) * 2.0
         q2 = np.stack(
-            [(r[..., 0, 2] - r[..., 2, 0]) / s2, (r[..., 0, 1] + r[..., 1, 0]) / s2, 0.25 * s2,
-             (r[..., 1, 2] + r[..., 2, 1]) / s2], axis=-1)
+            [
+                (r[..., 0, 2] - r[..., 2, 0]) / s2,
+                (r[..., 0, 1] + r[..., 1, 0]) / s2,
+                0.25 * s2,
+                (r[..., 1, 2] + r[..., 2, 1]) / s2,
+            ],
+            axis=-1,
+        )
         s3 = np.sqrt(np.maximum(1.0 + r[..., 2, 2] - r[..., 0, 0] - r[..., 1, 1], 0.0)) * 2.0
         q3 = np.stack(
-            [(r[..., 1, 0] - r[..., 0, 1]) / s3, (r[..., 0, 2] + r[..., 2, 0]) / s3,
-             (r[..., 1, 2] + r[..., 2, 1]) / s3, 0.25 * s3], axis=-1)
+            [
+                (r[..., 1, 0] - r[..., 0, 1]) / s3,
+                (r[..., 0, 2] + r[..., 2, 0]) / s3,
+                (r[..., 1, 2] + r[..., 2, 1]) / s3,
+                0.25 * s3,
+            ],
+            axis=-1,
+        )
     allq = np.stack([q0, q1, q2, q3], axis=-2)
     q = np.take_along_axis(allq, best[..., None, None], axis=-2)[..., 0, :]
     q = q * np.where(q[..., :1] < 0.0, -1.0, 1.0)

@@ -12,14 +12,17 @@ revolution, no `LimitPoints` spreading over ticks), and several vessels can carr
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
+from asvsim.sensors.base import SensorBase
 from asvsim.sensors.frames import BodyPose
 from asvsim.sensors.lidar_cfg import LidarCfg
 from asvsim.sensors.lidar_data import LidarData
 from asvsim.sensors.lidar_pattern import ray_angles_rad, scan_pattern
 from asvsim.sensors.raycast import MISS_INDEX, WATER_INDEX, SceneCaster
+from asvsim.sensors.world_view import CasterCache, body_pose
 from asvsim.world.scene import SceneObject, SemanticClass
 
 
@@ -31,18 +34,27 @@ def object_tables(objects: Sequence[SceneObject]) -> tuple[tuple[str, ...], np.n
     return names, ids, sem
 
 
-class Lidar:
+class Lidar(SensorBase[LidarData]):
     """A LiDAR of configuration `cfg` carried by each of N vessels.
 
     Args:
         cfg: configuration (default `LidarCfg()`).
         rng: random generator for the range noise; required when `cfg.generate_noise`.
+        casters: scene caster cache used by `update` (share one between sensors of a simulator).
 
-    Lifecycle: `reset()`, `update(...)` / `measure(...)`, `data` (last scan or None).
+    Lifecycle: `reset()`, `update(sim, vessel_name, t)` (the simulator's sensor protocol) or
+    `measure(caster, pose, objects)` (no simulator), `data` (last scan or None).
     """
 
-    def __init__(self, cfg: LidarCfg | None = None, *, rng: np.random.Generator | None = None) -> None:
+    def __init__(
+        self,
+        cfg: LidarCfg | None = None,
+        *,
+        rng: np.random.Generator | None = None,
+        casters: CasterCache | None = None,
+    ) -> None:
         self.cfg = cfg if cfg is not None else LidarCfg()
+        self.casters = casters if casters is not None else CasterCache()
         if self.cfg.generate_noise and rng is None:
             raise ValueError("rng: a numpy.random.Generator is required when cfg.generate_noise is True")
         self.rng = rng
@@ -50,24 +62,9 @@ class Lidar:
         self._azimuth, self._elevation = ray_angles_rad(self.cfg)
         self._data: LidarData | None = None
 
-    @property
-    def name(self) -> str:
-        """Sensor name."""
-        return self.cfg.name
-
-    @property
-    def update_period_s(self) -> float:
-        """Seconds between updates (one revolution)."""
-        return self.cfg.update_period_s
-
-    @property
-    def data(self) -> LidarData | None:
-        """The last scan, or None before the first update."""
-        return self._data
-
-    def reset(self) -> None:
-        """Forget the last scan."""
-        self._data = None
+    def update(self, sim: Any, vessel_name: str, t: float) -> None:
+        """Scan from vessel `vessel_name` of simulator `sim` at time t (s); own hull included."""
+        self.measure(self.casters.for_sim(sim), body_pose(sim, vessel_name), sim.all_objects(), time_s=t)
 
     def rays_n(self, pose: BodyPose) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """World rays of every vessel: (origins (N, R, 3), dirs (N, R, 3), p_ns_n (N, 3), R_ns (N, 3, 3))."""
@@ -99,7 +96,9 @@ class Lidar:
         dist = hits.distance.reshape(n, r)
         if cfg.generate_noise and cfg.min_noise_std_m > 0:
             hit = np.isfinite(dist)
-            sigma = cfg.min_noise_std_m * (1.0 + np.where(hit, dist, 0.0) / cfg.range_m * (cfg.noise_distance_scale - 1.0))
+            sigma = cfg.min_noise_std_m * (
+                1.0 + np.where(hit, dist, 0.0) / cfg.range_m * (cfg.noise_distance_scale - 1.0)
+            )
             noise = self.rng.standard_normal(dist.shape) * sigma
             dist = np.where(hit, dist + noise, np.inf)
         hit = np.isfinite(dist)

@@ -31,6 +31,9 @@ class LidarCfg:
         vertical_fov_upper_rad, vertical_fov_lower_rad: elevation of the first and the last
             channel (VerticalFOVUpper/Lower), rad, positive up (channel k at
             `upper - k (upper - lower) / (C - 1)`).
+        channel_elevations_rad: explicit elevation of every channel (rad, positive up), overriding
+            `channels` and the vertical FOV formula (non-uniform layouts; the radar scan uses it to
+            sample densely near the horizon). None: AirSim's uniform channels.
         mount: pose on the vessel (X, Y, Z, Roll, Pitch, Yaw).
         generate_noise: add Gaussian range noise (GenerateNoise).
         min_noise_std_m: noise standard deviation at range 0 (MinNoiseStandardDeviation), metres.
@@ -48,6 +51,7 @@ class LidarCfg:
     horizontal_fov_end_rad: float = 2.0 * math.pi
     vertical_fov_upper_rad: float = math.radians(10.0)
     vertical_fov_lower_rad: float = math.radians(-10.0)
+    channel_elevations_rad: tuple[float, ...] | None = None
     mount: SensorMount = field(default_factory=SensorMount)
     generate_noise: bool = False
     min_noise_std_m: float = 0.0
@@ -72,6 +76,12 @@ class LidarCfg:
             v = getattr(self, nm)
             if not (math.isfinite(v) and -math.pi / 2 <= v <= math.pi / 2):
                 errors.append(f"{nm} must be in [-pi/2, pi/2] rad, got {v!r}")
+        if self.channel_elevations_rad is not None:
+            ce = self.channel_elevations_rad
+            if len(ce) != self.channels or not all(math.isfinite(v) and abs(v) <= math.pi / 2 for v in ce):
+                errors.append(
+                    f"channel_elevations_rad must hold `channels` ({self.channels}) angles in [-pi/2, pi/2], got {ce!r}"
+                )
         if not (self.min_noise_std_m >= 0):
             errors.append(f"min_noise_std_m must be >= 0 (metres), got {self.min_noise_std_m!r}")
         if not (self.noise_distance_scale >= 0):
@@ -92,6 +102,7 @@ class LidarCfg:
     @staticmethod
     def from_airsim_settings(name: str, block: Mapping[str, Any]) -> LidarCfg:
         """Build from an AirSim settings.json sensor block (degrees, metres; case-sensitive keys)."""
+
         def num(key: str, default: float) -> float:
             v = block.get(key, default)
             if isinstance(v, bool) or not isinstance(v, int | float):
@@ -124,4 +135,3 @@ class LidarCfg:
             min_noise_std_m=num("MinNoiseStandardDeviation", 0.0),
             noise_distance_scale=num("NoiseDistanceScale", 1.0),
         )
-

@@ -25,7 +25,9 @@ def azimuths_rad(cfg: LidarCfg) -> np.ndarray:
 
 
 def elevations_rad(cfg: LidarCfg) -> np.ndarray:
-    """(C,) elevation of each channel, rad, positive up."""
+    """(C,) elevation of each channel, rad, positive up (`channel_elevations_rad` if given)."""
+    if cfg.channel_elevations_rad is not None:
+        return np.asarray(cfg.channel_elevations_rad, dtype=float)
     c = cfg.channels
     if c == 1:
         return np.array([cfg.vertical_fov_upper_rad])

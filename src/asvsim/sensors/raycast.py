@@ -119,7 +119,7 @@ class MeshCaster:
         bounds = np.linspace(0, m, max(self.threads, -(-m // _CHUNK)) + 1).astype(int)
         parts = list(
             self._pool.map(
-                lambda ab: self._run(o32[ab[0]:ab[1]], d32[ab[0]:ab[1]], t32[ab[0]:ab[1]].copy()),
+                lambda ab: self._run(o32[ab[0] : ab[1]], d32[ab[0] : ab[1]], t32[ab[0] : ab[1]].copy()),
                 zip(bounds[:-1], bounds[1:], strict=True),
             )
         )
@@ -171,9 +171,7 @@ class MeshCaster:
                 remaining = rng[idx] - start
                 ok = remaining > 0
                 new_o = (o[idx] + d[idx] * start[:, None]).astype(np.float32)
-                t2, p2 = self._run(
-                    np.ascontiguousarray(new_o), d32[idx], np.maximum(remaining, 0.0).astype(np.float32)
-                )
+                t2, p2 = self._run(np.ascontiguousarray(new_o), d32[idx], np.maximum(remaining, 0.0).astype(np.float32))
                 p2 = np.where(ok, p2, -1).astype(np.int64)
                 offset[idx] = start
                 dist[idx] = np.where(p2 >= 0, t2.astype(float), np.inf)
@@ -240,9 +238,7 @@ class SceneCaster:
         """Nearest hit over static, dynamic and (if `water`) the water surface; see `MeshCaster.cast`."""
         hits = self.static.cast(origins_n, directions_n, max_range_m, cull_backfaces=cull_backfaces)
         if self.dynamic is not None:
-            hits = hits.nearest(
-                self.dynamic.cast(origins_n, directions_n, max_range_m, cull_backfaces=cull_backfaces)
-            )
+            hits = hits.nearest(self.dynamic.cast(origins_n, directions_n, max_range_m, cull_backfaces=cull_backfaces))
         if water:
             hits = hits.nearest(cast_water(origins_n, directions_n, max_range_m))
         return hits
