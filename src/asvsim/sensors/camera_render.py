@@ -70,10 +70,8 @@ vec3 sky_color(vec3 d) {
     return c;
 }
 
-vec3 fogged(vec3 c, float dist, vec3 d) {
-    float f = exp(-u_extinction * dist);
-    vec3 h = sky_color(normalize(vec3(d.xy, 0.0) + vec3(0.0, 0.0, -0.02)));
-    return mix(h, c, f);
+vec3 fogged(vec3 c, float dist) {
+    return mix(u_horizon, c, exp(-u_extinction * dist));
 }
 
 vec3 tonemap(vec3 c) {
@@ -105,7 +103,7 @@ void main() {
     float lambert = max(dot(n, u_sun), 0.0);
     float sky_light = 0.5 + 0.5 * (-n.z);
     vec3 c = v_albedo * (u_sun_color * lambert + u_zenith * u_ambient * sky_light + 0.04);
-    o_color = vec4(tonemap(fogged(c, dist, d)), 1.0);
+    o_color = vec4(tonemap(fogged(c, dist)), 1.0);
     o_id = v_id;
     o_depth = dot(rel, u_fwd);
     o_normal = vec4(n, 0.0);
@@ -170,7 +168,7 @@ void main() {
         float fres = 0.02 + 0.98 * pow(1.0 - cosi, 5.0);
         vec3 c = mix(u_water_color * (0.3 + 0.7 * max(-u_sun.z, 0.0)), sky_color(refl), fres);
         c += u_sun_color * pow(max(dot(refl, u_sun), 0.0), 600.0) * 6.0;
-        o_color = vec4(tonemap(fogged(c, dist, d)), 1.0);
+        o_color = vec4(tonemap(fogged(c, dist)), 1.0);
         o_id = u_water_id;
         o_depth = t;
         o_normal = vec4(0.0, 0.0, (u_cam.z > 0.0) ? 1.0 : -1.0, 0.0);
@@ -349,6 +347,10 @@ class Renderer:
             color_attachments=[self._tex_color, self._tex_id, self._tex_depth, self._tex_normal],
             depth_attachment=self._depth_rb,
         )
+        # Without the normals target (a quarter of the bytes written per pixel) when not asked for.
+        self._fbo3 = ctx.framebuffer(
+            color_attachments=[self._tex_color, self._tex_id, self._tex_depth], depth_attachment=self._depth_rb
+        )
         quad = np.array([-1.0, -1.0, 3.0, -1.0, -1.0, 3.0], dtype="f4")
         self._bg_vbo = ctx.buffer(quad.tobytes())
         self._bg_vao = ctx.vertex_array(self._bg_prog, [(self._bg_vbo, "2f", "in_xy")])
@@ -463,7 +465,8 @@ class Renderer:
 
         ctx = self.ctx
         light = light or Lighting()
-        self.fbo.use()
+        fbo = self.fbo if "normals" in outputs else self._fbo3
+        fbo.use()
         ctx.viewport = (0, 0, self.width, self.height)
         self._set_uniforms(view, light, time_s, water_id, sky_id)
         ctx.enable(moderngl.DEPTH_TEST)
@@ -487,7 +490,7 @@ class Renderer:
         h, w = self.height, self.width
 
         def read(att: int, comps: int, dtype: str, npdt: str) -> np.ndarray:
-            raw = self.fbo.read(components=comps, attachment=att, dtype=dtype)
+            raw = fbo.read(components=comps, attachment=att, dtype=dtype)
             return np.frombuffer(raw, dtype=npdt).reshape(h, w, comps)[::-1]
 
         rgb = np.ascontiguousarray(read(0, 3, "f1", "u1")) if "rgb" in outputs else None
