@@ -31,7 +31,7 @@ def speed_trial(vessel: str, thrust: float = 1.0, mode: PhysicsMode = "paper", d
     """Acceleration from rest (Mariner: from service speed) with all thrusters at `thrust`."""
     dyn = make_dynamics(vessel, mode)
     p = dyn.params
-    dt = check_dt(dt or default_dt(p))
+    dt = check_dt(default_dt(p) if dt is None else dt)
     K = p.n_thrusters
     s = np.full(K, float(thrust))
     dyn.validate_controls(s, np.full(K, 0.5))
@@ -61,7 +61,7 @@ def turning_circle(vessel: str, rudder_deg: float, mode: PhysicsMode = "paper", 
     """The MSS turning-circle protocol; rudder_deg > 0 turns to starboard (see `common`)."""
     dyn = make_dynamics(vessel, mode)
     p = dyn.params
-    dt = check_dt(dt or default_dt(p))
+    dt = check_dt(default_dt(p) if dt is None else dt)
     env = Disturbances(depth=depth_m)
     if math.isfinite(depth_m):
         from asvsim.dynamics import shallow_water_factor
@@ -97,7 +97,7 @@ def zigzag(vessel: str, angle_deg: float = 10.0, mode: PhysicsMode = "paper", dt
         raise ValueError(f"angle must be in (0, 90] deg, got {angle_deg!r}")
     dyn = make_dynamics(vessel, mode)
     p = dyn.params
-    dt = check_dt(dt or default_dt(p))
+    dt = check_dt(default_dt(p) if dt is None else dt)
     a = math.radians(angle_deg)
     state = {"sign": 1.0, "reversals": []}
     helms = {1.0: helm_commands(p, angle_deg), -1.0: helm_commands(p, -angle_deg)}
@@ -133,7 +133,7 @@ def free_run(vessel: str, thrusts: list[float], angles: list[float], duration_s:
              mode: PhysicsMode = "paper", dt: float | None = None, env: Disturbances = CALM) -> tuple[dict, Track]:
     """Fixed normalised commands from rest at the origin heading north (Mariner: at service speed)."""
     dyn = make_dynamics(vessel, mode)
-    dt = check_dt(dt or default_dt(dyn.params))
+    dt = check_dt(default_dt(dyn.params) if dt is None else dt)
     if not (math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"duration must be > 0 s, got {duration_s!r}")
     s, a = dyn.validate_controls(thrusts, angles)

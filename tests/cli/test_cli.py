@@ -1,0 +1,60 @@
+"""The `asvsim` command, run as a real subprocess."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+ASVSIM = [sys.executable, "-m", "asvsim.cli.main"]
+
+
+def run(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    proc = subprocess.run([*ASVSIM, *args], capture_output=True, text=True, timeout=300)
+    if check:
+        assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_help_lists_every_subcommand() -> None:
+    out = run("--help").stdout
+    for name in ("demo", "trial", "bench"):
+        assert name in out
+    trial_help = run("trial", "--help").stdout
+    for name in ("speed", "turning-circle", "zigzag", "run"):
+        assert name in trial_help
+
+
+def test_trial_turning_circle_json_and_plot(tmp_path) -> None:
+    png = tmp_path / "tc.png"
+    proc = run("trial", "turning-circle", "--vessel", "mariner", "--rudder", "-35", "--json", "--plot", str(png))
+    result = json.loads(proc.stdout)
+    assert set(result) == {"advance_m", "transfer_m", "tactical_diameter_m", "steady_radius_m", "final_speed_mps",
+                           "final_yaw_rate_dps"}
+    assert result["tactical_diameter_m"] == pytest.approx(1027, rel=0.01)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_trial_run_with_current_json() -> None:
+    proc = run("trial", "run", "--vessel", "milliampere", "--thrusts", "0,0", "--angles", "0.5,0.5",
+               "--duration", "600", "--current", "0.5", "90", "--json")
+    result = json.loads(proc.stdout)
+    assert set(result) == {"x_m", "y_m", "psi_deg", "u_mps", "v_mps", "r_dps"}
+    assert result["y_m"] > 250  # drifted east with the current
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["trial", "speed", "--vessel", "titanic"], "unknown vessel 'titanic'"),
+    (["trial", "run", "--vessel", "milliampere", "--thrusts", "1,2", "--angles", "0.5,0.5", "--duration", "10"],
+     r"thrust[1]"),
+    (["trial", "run", "--vessel", "milliampere", "--thrusts", "1,nan", "--angles", "0.5,0.5", "--duration", "10"],
+     "thrust must be finite"),
+    (["trial", "zigzag", "--vessel", "mariner", "--dt", "0"], "dt must be in (0, 1]"),
+])
+def test_bad_input_gives_a_clear_error(args, message) -> None:
+    proc = run(*args, check=False)
+    assert proc.returncode == 2
+    assert message in proc.stderr
+    assert "Traceback" not in proc.stderr
