@@ -13,6 +13,7 @@ import json
 BENCHMARKS: dict[str, str] = {
     "dynamics": "asvsim.cli.bench_dynamics:run_benchmark",
     "dwa": "asvsim.planning.bench:run_benchmark",
+    "world": "asvsim.sim.bench:run_benchmark",
     "camera": "asvsim.datasets.bench:run_benchmark",
 }
 

@@ -17,6 +17,8 @@ COMMAND_MODULES = [
     "asvsim.cli.trial",
     "asvsim.cli.bench",
     "asvsim.cli.pcg",
+    "asvsim.cli.run",
+    "asvsim.cli.scenario",
     "asvsim.cli.dataset",
     "asvsim.cli.eval_seg",
 ]

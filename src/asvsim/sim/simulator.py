@@ -56,7 +56,16 @@ from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
 from asvsim.sim.scenario import DisturbanceSpec, Scenario, VesselSpec, load_scenario, parse_scenario
 from asvsim.vessels import get_vessel
 from asvsim.world.collision import Contact, StaticCollider, footprint_contact, grounding_contact
-from asvsim.world.scene import Scene, SceneObject, SemanticClass, TriangleMesh, extrude, hull_footprint, hull_mesh
+from asvsim.world.scene import (
+    Bathymetry,
+    Scene,
+    SceneObject,
+    SemanticClass,
+    TriangleMesh,
+    extrude,
+    hull_footprint,
+    hull_mesh,
+)
 from asvsim.world.traffic import TrafficConfig, TrafficObject, spawn_traffic
 
 
@@ -204,6 +213,7 @@ class Simulator:
         self._params = {n: self._where[n][0].dyn.params for n in names}
         self._air = {n: (self._specs[n].air_draft_m or max(1.5, 0.2 * self._params[n].length_m)) for n in names}
         self._collider = StaticCollider(scene)
+        self._env_cache: dict[str, tuple[dict, Disturbances]] = {}
         self._default_dist = disturbances or DisturbanceSpec()
         self._traffic_cfg = traffic
         self._traffic_path = None if traffic_path_n is None else np.asarray(traffic_path_n, float)
@@ -327,8 +337,10 @@ class Simulator:
             if k in ("current_speed_mps", "wind_speed_mps") and v < 0:
                 raise ValueError(f"set_disturbances {k}: must be >= 0, got {v!r}")
         targets = self._order if vessel is None else [self._check(vessel)]
+        new = dict(self._dist)  # a new dict: invalidates the cached Disturbances
         for n in targets:
-            self._dist[n] = replace(self._dist[n], **{k: float(v) for k, v in values.items()})
+            new[n] = replace(new[n], **{k: float(v) for k, v in values.items()})
+        self._dist = new
 
     def disturbances(self, name: str) -> DisturbanceSpec:
         """The disturbances acting on a vessel."""
@@ -407,7 +419,17 @@ class Simulator:
 
     # ------------------------------------------------------------------ stepping
     def _env(self, g: _Group, rows: list[int] | None = None) -> Disturbances:
-        rows = list(range(len(g.names))) if rows is None else rows
+        constant_depth = not isinstance(self.scene.depth, Bathymetry)
+        if rows is None and constant_depth:
+            cached = self._env_cache.get(g.type)
+            if cached is not None and cached[0] is self._dist:
+                return cached[1]
+            env = self._build_env(g, list(range(len(g.names))))
+            self._env_cache[g.type] = (self._dist, env)
+            return env
+        return self._build_env(g, list(range(len(g.names))) if rows is None else rows)
+
+    def _build_env(self, g: _Group, rows: list[int]) -> Disturbances:
         specs = [self._dist[g.names[i]] for i in rows]
         depth = self.scene.depth_at(g.x[rows, 0:2])
         depth = np.maximum(depth, g.dyn.params.draft_m / MAX_DRAFT_DEPTH_RATIO)

@@ -83,7 +83,9 @@ class StaticCollider:
     def __init__(self, scene: Scene) -> None:
         self.scene = scene
         self._idx = [i for i, o in enumerate(scene.objects) if o.static and len(o.footprint_n) >= 3]
-        self._polys = [scene.polygons[i] for i in self._idx]
+        self._polys = [Polygon(scene.polygons[i]) for i in self._idx]  # own copies, prepared
+        for poly in self._polys:
+            shapely.prepare(poly)
         self._tree = shapely.STRtree(self._polys)
 
     def check(self, footprint_n: np.ndarray, air_draft_m: float, draft_m: float) -> Contact | None:

@@ -1,0 +1,102 @@
+"""`asvsim run SCENARIO`: run a scenario headless with constant commands and write its trajectory.
+
+    asvsim run lake --duration 60 --thrust 0.8 --angle 0.5 --out traj.csv --json
+    asvsim run path/to/scenario.toml --seed 3 --mode asvsim --sample 0.5
+
+SCENARIO is a bundled name (lake, port, canal, pcg_port) or a scenario file. `--thrust`/`--angle`
+are normalised commands applied to every thruster of every vessel (thrust s, angle a in [0, 1],
+0.5 straight). The CSV has one row per vessel every `--sample` seconds: t_s, vessel, x_n_m, y_n_m,
+psi_rad, u_mps, v_mps, r_radps, collided, object. The summary (text or `--json`) gives final poses,
+collisions, the geometry hash and the speed (simulated seconds per wall-clock second).
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import sys
+import time
+
+from asvsim.sim import Simulator
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `run` subcommand."""
+    p = subparsers.add_parser("run", help="run a scenario headless and write its trajectory",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    p.add_argument("scenario", help="bundled scenario name or scenario file")
+    p.add_argument("--duration", type=float, default=60.0, help="simulated seconds (default 60)")
+    p.add_argument("--thrust", type=float, default=0.5, help="normalised thrust for all thrusters (default 0.5)")
+    p.add_argument("--angle", type=float, default=0.5, help="normalised angle for all thrusters (default 0.5)")
+    p.add_argument("--seed", type=int, default=None, help="override the scenario seed")
+    p.add_argument("--mode", choices=("paper", "asvsim"), default=None, help="physics mode")
+    p.add_argument("--dt", type=float, default=None, help="physics step, s (default: the scenario's)")
+    p.add_argument("--sample", type=float, default=1.0, help="trajectory sample period, s (default 1)")
+    p.add_argument("--out", metavar="FILE.csv", help="write the trajectory CSV here")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the scenario; returns the exit status."""
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ValueError(f"--duration: must be > 0 s, got {args.duration}")
+    if not (math.isfinite(args.sample) and args.sample > 0):
+        raise ValueError(f"--sample: must be > 0 s, got {args.sample}")
+    sim = Simulator.from_scenario(args.scenario, seed=args.seed, mode=args.mode, physics_dt=args.dt)
+    for name in sim.vessel_names:
+        sim.set_controls(name, args.thrust, args.angle)
+    every = max(1, int(round(args.sample / sim.physics_dt)))
+    total = max(1, int(round(args.duration / sim.physics_dt)))
+    rows = []
+
+    def sample() -> None:
+        for name in sim.vessel_names:
+            st = sim.vessel_state(name)
+            info = sim.collision_info(name)
+            rows.append([f"{sim.time_s:.6f}", name, *(f"{v:.6f}" for v in (*st.eta_n, *st.nu_b)),
+                         int(info.has_collided), info.object_name])  # fmt: skip
+
+    sample()
+    t0 = time.perf_counter()
+    done = 0
+    while done < total:
+        k = min(every, total - done)
+        sim.step(k)
+        done += k
+        sample()
+    wall = time.perf_counter() - t0
+    if args.out:
+        with open(args.out, "w", newline="", encoding="utf-8") as fh:
+            w = csv.writer(fh)
+            w.writerow(["t_s", "vessel", "x_n_m", "y_n_m", "psi_rad", "u_mps", "v_mps", "r_radps", "collided",
+                        "object"])  # fmt: skip
+            w.writerows(rows)
+    summary = {
+        "scenario": args.scenario,
+        "hash": sim.scene.geometry_hash(),
+        "time_s": sim.time_s,
+        "steps": sim.step_count,
+        "realtime_factor": round(sim.time_s / wall, 1) if wall > 0 else None,
+        "vessels": {
+            n: {
+                "eta_n": [float(v) for v in sim.vessel_state(n).eta_n],
+                "collided": sim.collision_info(n).has_collided,
+                "object": sim.collision_info(n).object_name,
+            }
+            for n in sim.vessel_names
+        },
+        "traffic": len(sim.traffic),
+    }
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{args.scenario}: {sim.time_s:.1f} s simulated in {wall:.2f} s ({summary['realtime_factor']}x)",
+              file=sys.stdout)  # fmt: skip
+        for n, v in summary["vessels"].items():
+            x, y, psi = v["eta_n"]
+            hit = f", collided with {v['object']}" if v["collided"] else ""
+            print(f"  {n}: x {x:.1f} m, y {y:.1f} m, heading {math.degrees(psi):.1f} deg{hit}")
+    return 0

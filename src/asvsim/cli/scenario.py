@@ -1,0 +1,53 @@
+"""`asvsim scenario`: check and list scenario files.
+
+asvsim scenario validate FILE_OR_NAME [--json]   # exit 0 and a summary, or 2 and the field error
+asvsim scenario list                             # the bundled scenarios
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from asvsim.sim import load_scenario
+from asvsim.world.environments import list_scenarios
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the `scenario` subcommand."""
+    p = subparsers.add_parser("scenario", help="validate or list scenario files", description=__doc__,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    sub = p.add_subparsers(dest="action", metavar="ACTION", required=True)
+    v = sub.add_parser("validate", help="validate a scenario file (or bundled name)")
+    v.add_argument("file", help="scenario file or bundled name")
+    v.add_argument("--json", action="store_true", help="print the summary as JSON")
+    v.set_defaults(func=validate)
+    ls = sub.add_parser("list", help="list the bundled scenarios")
+    ls.set_defaults(func=list_cmd)
+
+
+def validate(args: argparse.Namespace) -> int:
+    """Load the scenario (world built, vessels and traffic checked); errors name the field."""
+    sc = load_scenario(args.file)
+    summary = {
+        "name": sc.name,
+        "hash": sc.scene.geometry_hash(),
+        "objects": len(sc.scene.objects),
+        "vessels": [{"name": v.name, "type": v.type} for v in sc.vessels],
+        "traffic": None if sc.traffic is None else {"static": sc.traffic.static, "dynamic": sc.traffic.dynamic},
+        "mode": sc.mode,
+        "seed": sc.seed,
+    }
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"ok: {sc.name} ({len(sc.scene.objects)} objects, {len(sc.vessels)} vessel(s), "
+              f"hash {summary['hash'][:16]})")  # fmt: skip
+    return 0
+
+
+def list_cmd(args: argparse.Namespace) -> int:
+    """Print the bundled scenario names."""
+    for name in list_scenarios():
+        print(name)
+    return 0
