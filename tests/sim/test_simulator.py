@@ -205,7 +205,7 @@ class CountingSensor:
         self.name, self.update_period_s, self.times, self.resets = name, period, [], 0
 
     def update(self, sim, vessel_name, t):
-        assert sim.time_s == t and vessel_name == "Vessel1"
+        assert sim.time_s == t and vessel_name in sim.vessel_names
         self.times.append(t)
 
     def reset(self):
@@ -266,3 +266,22 @@ def test_from_scenario_overrides_vessels_and_mode():
     assert st.eta_n.tolist() == pytest.approx([10.0, 5.0, math.pi / 2])
     assert len(sim.traffic) == 6  # spawned along start -> goal
     assert np.allclose(sim.goal_n, [1000.0, 0.0])
+
+
+def test_set_port_keeps_sensors_and_lines_up_vessels():
+    from asvsim.world.pcg import generate_port
+
+    vessels = [VesselSpec("a", "milliampere"), VesselSpec("b", "milliampere")]
+    sim = Simulator(load_world("lake"), vessels)
+    sensor = CountingSensor("gnss", 0.1)
+    sim.attach_sensor("a", sensor)
+    port = generate_port(segments=6, seed=11)
+    sim.set_port(port, seed=2)
+    assert sim.scene is port.scene and sim.port is port
+    assert np.allclose(sim.goal_n, port.goal(6).centre_n)
+    ea, eb = sim.vessel_state("a").eta_n, sim.vessel_state("b").eta_n
+    assert np.allclose(ea, port.start_pose_n)
+    assert np.hypot(*(ea[:2] - eb[:2])) == pytest.approx(10.0)  # one length + 5 m behind
+    assert sensor.resets == 1 and "gnss" in sim.sensors("a")
+    sim.step(10)
+    assert not sim.collision_info("a").has_collided and not sim.collision_info("b").has_collided

@@ -11,7 +11,9 @@ API
     sim = Simulator.from_scenario("pcg_port", vessels=None, mode="paper", seed=0)
     sim = Simulator(scene, [VesselSpec("ego", "milliampere", (0, 0, 0))], physics_dt=0.01)
     sim.step(n=1)                 # n fixed physics steps of sim.physics_dt (RK4), then sensors
-    sim.time_s, sim.step_count, sim.physics_dt, sim.vessel_names, sim.scene, sim.goal_n
+    sim.time_s, sim.step_count, sim.physics_dt, sim.vessel_names, sim.scene, sim.goal_n, sim.port
+    sim.set_port(generate_port(...), seed=None)   # new PCG world (vessels and sensors stay), reset
+    sim.set_scene(scene, goal_n=..., traffic_path_n=..., default_start_n=..., seed=None)
     sim.set_controls(name, thrust, angle)   # validated per thruster; rejected = no change
     sim.vessel_state(name) -> VesselState   # eta_n, nu_b, nu_dot_b, velocity_n, acceleration_n, ...
     sim.set_pose(name, x, y, psi, zero_velocity=True)
@@ -56,6 +58,7 @@ from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
 from asvsim.sim.scenario import DisturbanceSpec, Scenario, VesselSpec, load_scenario, parse_scenario
 from asvsim.vessels import get_vessel
 from asvsim.world.collision import Contact, StaticCollider, footprint_contact, grounding_contact
+from asvsim.world.pcg import PortChannel
 from asvsim.world.scene import (
     Bathymetry,
     Scene,
@@ -182,6 +185,7 @@ class Simulator:
         goal_n: np.ndarray | None = None,
         default_start_n: np.ndarray | None = None,
         collision_response: Literal["stop", "none"] = "stop",
+        port: PortChannel | None = None,
     ) -> None:
         if not (isinstance(physics_dt, (int, float)) and math.isfinite(physics_dt) and 0 < physics_dt <= 0.5):
             raise ValueError(f"physics_dt: must be in (0, 0.5] s, got {physics_dt!r}")
@@ -195,6 +199,7 @@ class Simulator:
         if len(set(names)) != len(names):
             raise ValueError(f"vessels: names must be unique, got {names}")
         self.scene = scene
+        self.port = port
         self.mode = mode
         self.physics_dt = float(physics_dt)
         self.collision_response = collision_response
@@ -262,8 +267,34 @@ class Simulator:
         return cls(
             sc.scene, specs, mode=mode or sc.mode, physics_dt=physics_dt or sc.physics_dt_s,
             seed=sc.seed if seed is None else seed, disturbances=sc.disturbances, traffic=sc.traffic,
-            traffic_path_n=path, goal_n=sc.goal_n, default_start_n=start, **kwargs,
+            traffic_path_n=path, goal_n=sc.goal_n, default_start_n=start, port=sc.port, **kwargs,
         )  # fmt: skip
+
+    def set_scene(
+        self,
+        scene: Scene,
+        *,
+        goal_n: np.ndarray | None = None,
+        traffic_path_n: np.ndarray | None = None,
+        default_start_n: np.ndarray | None = None,
+        port: PortChannel | None = None,
+        seed: int | None = None,
+    ) -> None:
+        """Swap the world (vessels, sensors and settings stay) and reset; e.g. a new PCG port."""
+        self.scene = scene
+        self.port = port
+        self.goal_n = None if goal_n is None else np.asarray(goal_n, dtype=float)
+        self._traffic_path = None if traffic_path_n is None else np.asarray(traffic_path_n, float)
+        self._default_start = np.zeros(3) if default_start_n is None else np.asarray(default_start_n, float)
+        self._collider = StaticCollider(scene)
+        self._env_cache = {}
+        self.reset(seed=seed)
+
+    def set_port(self, port: PortChannel, seed: int | None = None) -> None:
+        """Sail in a generated port: start at its start pose, goal = its last goal, traffic along
+        its centre line (vessels with an explicit start pose keep it)."""
+        self.set_scene(port.scene, goal_n=port.goal(port.segments).centre_n, traffic_path_n=port.centre_n,
+                       default_start_n=port.start_pose_n, port=port, seed=seed)  # fmt: skip
 
     # ------------------------------------------------------------------ clock
     @property
@@ -569,7 +600,7 @@ class Simulator:
             etas = []
             for n in g.names:
                 spec = self._specs[n]
-                etas.append(self._default_start if spec.eta0_n is None else np.asarray(spec.eta0_n, float))
+                etas.append(self._start_pose(n) if spec.eta0_n is None else np.asarray(spec.eta0_n, float))
             g.x = g.dyn.initial_state(len(g.names), eta_n=np.array(etas))
             g.thrust = g.dyn.thrust_state(g.x).copy()
             g.angle = np.full_like(g.thrust, 0.5)
@@ -585,6 +616,17 @@ class Simulator:
             for sensor in self._sensors[vessel].values():
                 if callable(getattr(sensor, "reset", None)):
                     sensor.reset()
+
+    def _start_pose(self, name: str) -> np.ndarray:
+        """Default start: vessels without a pose line up behind the default start, 5 m apart."""
+        behind = 0.0
+        for n in self._order:
+            if n == name:
+                break
+            if self._specs[n].eta0_n is None:
+                behind += self._params[n].length_m + 5.0
+        x, y, psi = self._default_start
+        return np.array([x - behind * math.cos(psi), y - behind * math.sin(psi), psi])
 
     def snapshot(self) -> SimSnapshot:
         """The full state (clock, vessels, commands, disturbances, collisions, traffic, RNG)."""
