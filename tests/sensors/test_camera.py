@@ -207,8 +207,12 @@ def test_config_validation_and_names():
     assert cfg.rpy_rad[1] == pytest.approx(-math.pi / 2)
     names = [c.name for c in default_vessel_cameras()]
     assert names == ["front_center", "front_right", "front_left", "bottom_center", "back_center"]
-    assert [resolve_camera_name(a) for a in ("0", "", "fpv", "1", "2", "3", "4")] == [
-        "front_center"] * 3 + ["front_right", "front_left", "bottom_center", "back_center"]
+    assert [resolve_camera_name(a) for a in ("0", "", "fpv", "1", "2", "3", "4")] == ["front_center"] * 3 + [
+        "front_right",
+        "front_left",
+        "bottom_center",
+        "back_center",
+    ]
     assert outputs_for([0, 2, 3]) == ("depth", "rgb")
     with pytest.raises(ValueError, match="image_type"):
         outputs_for([99])
@@ -219,3 +223,20 @@ def test_colormap_documented_rows_and_distinct():
     assert cm[:3].tolist() == [[255, 255, 255], [255, 255, 127], [255, 127, 255]]
     assert len(np.unique(cm, axis=0)) == 5000
     assert segmentation_names([SceneObject(0, "a", SemanticClass.BUOY)]) == ["Sky", "Water", "a"]
+
+
+@needs_egl
+def test_camera_inside_a_closed_hull_sees_out():
+    hull = box_mesh((0.0, 0.0, -1.0), (10.0, 4.0, 6.0), 0)  # camera at z = -2 is inside it
+    target = box_mesh((40.0, 0.0, -2.0), (2.0, 2.0, 4.0), 1)
+    objs = [SceneObject(0, "own", SemanticClass.VESSEL), SceneObject(1, "buoy", SemanticClass.BUOY)]
+    rig = CameraRig(target, objs, [CameraConfig("c", 64, 48, p_sensor_b=(0.0, 0.0, -2.0))])
+    d = rig.capture("c", np.zeros(3), dynamic_mesh=hull, image_types=(1, 5))
+    assert d.ids[24, 32] == 1 + SEG_OBJECT_OFFSET
+    assert d.depth_planar[24, 32] == pytest.approx(39.0, rel=1e-5)
+    assert SEG_OBJECT_OFFSET not in d.ids  # the hull's inside is not drawn
+    with Renderer(64, 48, cull_back_faces=False) as r:
+        r.set_static(hull, np.full(12, 5), np.full((12, 3), 0.5))
+        out = r.render(d.view, outputs=("ids",))
+    # drawing both sides, the inside of the hull fills the view above the water line
+    assert np.all(out.ids[:24] == 5) and np.all(np.isin(out.ids, [1, 5]))
