@@ -285,3 +285,22 @@ def test_set_port_keeps_sensors_and_lines_up_vessels():
     assert sensor.resets == 1 and "gnss" in sim.sensors("a")
     sim.step(10)
     assert not sim.collision_info("a").has_collided and not sim.collision_info("b").has_collided
+
+
+def test_add_traffic_during_run():
+    from asvsim.world.traffic import TrafficObject
+
+    sim = Simulator(_channel(), [VesselSpec("ego", "milliampere", (50.0, 0.0, 0.0))], physics_dt=0.02)
+    sim.step(50)
+    boat = TrafficObject(name="intruder", semantic=SemanticClass.VESSEL, motion="straight",
+                         eta0_n=np.array([100.0, 0.0, math.pi]), speed_mps=2.0, length_m=6.0, beam_m=2.0,
+                         height_m=2.0, draft_m=0.5, t0_s=sim.time_s)  # fmt: skip
+    sim.add_traffic(boat)
+    assert np.allclose(sim.traffic[0].pose_at(sim.time_s), boat.eta0_n)
+    with pytest.raises(ValueError, match="unique"):
+        sim.add_traffic(boat)
+    sim.set_controls("ego", *FULL)
+    assert _run_until(sim, "ego", 30.0)
+    assert sim.collision_info("ego").object_name == "intruder"
+    sim.reset()
+    assert sim.traffic == ()

@@ -21,7 +21,8 @@ API
                          wind_dir_rad=..., wind_force_n=..., wind_force_dir_rad=...)
     sim.collision_info(name, clear=False) -> CollisionInfo   # latched until cleared
     sim.attach_sensor(vessel, sensor); sim.sensors(vessel) -> dict[name, sensor]
-    sim.traffic -> tuple[TrafficObject]; sim.dynamic_objects(); sim.all_objects()
+    sim.traffic -> tuple[TrafficObject]; sim.set_traffic(objs); sim.add_traffic(obj)
+    sim.dynamic_objects(); sim.all_objects()
     sim.dynamic_meshes(exclude=None) -> TriangleMesh   # object_index into sim.all_objects()
     sim.snapshot() / sim.restore(snap)   # a restored run continues bit for bit
     sim.reset(seed=None)                 # initial poses, zero velocity, fresh traffic, t = 0
@@ -316,6 +317,22 @@ class Simulator:
     def traffic(self) -> tuple[TrafficObject, ...]:
         """The spawned traffic (buoys first), fixed until the next reset."""
         return self._traffic
+
+    def set_traffic(self, objects: Sequence[TrafficObject]) -> None:
+        """Replace the traffic (e.g. obstacles added over RPC; use `TrafficObject.t0_s` = time_s
+        for one that starts now). Names must be unique and differ from the vessel names; the
+        next `reset` spawns the configured traffic again."""
+        objs = tuple(objects)
+        names = [o.name for o in objs]
+        if len(set(names)) != len(names) or set(names) & set(self._order):
+            raise ValueError(f"set_traffic: names must be unique and not vessel names, got {names}")
+        if not all(isinstance(o, TrafficObject) for o in objs):
+            raise ValueError("set_traffic: objects must be TrafficObject values")
+        self._traffic = objs
+
+    def add_traffic(self, obj: TrafficObject) -> None:
+        """Add one traffic object (see `set_traffic`)."""
+        self.set_traffic(self._traffic + (obj,))
 
     def vessel_params(self, name: str):
         """The `VesselParams` of a vessel."""

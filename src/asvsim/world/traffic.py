@@ -70,22 +70,12 @@ class TrafficConfig:
     def __post_init__(self) -> None:
         for name in ("static", "dynamic", "max_tries"):
             v = getattr(self, name)
-            if (
-                isinstance(v, bool)
-                or not isinstance(v, (int, np.integer))
-                or v < (1 if name == "max_tries" else 0)
-            ):
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if name == "max_tries" else 0):
                 raise ValueError(f"traffic {name}: must be a non-negative integer, got {v!r}")
         for name in ("speed_mps", "vessel_length_m"):
             v = getattr(self, name)
-            if (
-                len(v) != 2
-                or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v)
-                or v[0] > v[1]
-            ):
-                raise ValueError(
-                    f"traffic {name}: must be (min, max) finite numbers with min <= max, got {v!r}"
-                )
+            if len(v) != 2 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v) or v[0] > v[1]:
+                raise ValueError(f"traffic {name}: must be (min, max) finite numbers with min <= max, got {v!r}")
             if v[0] < 0 or (name == "vessel_length_m" and v[0] <= 0):
                 raise ValueError(f"traffic {name}: must be positive, got {v!r}")
             object.__setattr__(self, name, (float(v[0]), float(v[1])))
@@ -121,6 +111,7 @@ class TrafficObject:
         length_m, beam_m: size (a buoy: its diameter twice), m.
         height_m: height above water, m; draft_m: depth below it, m.
         waypoints_n: (W, 2) path for motion "waypoints" (starts at eta0), world NED.
+        t0_s: time at which the object is at eta0 (objects added during a run), s.
     """
 
     name: str
@@ -133,6 +124,7 @@ class TrafficObject:
     height_m: float
     draft_m: float
     waypoints_n: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
+    t0_s: float = 0.0
 
     @property
     def is_buoy(self) -> bool:
@@ -143,6 +135,7 @@ class TrafficObject:
         """(x_n, y_n, psi) at time t (s)."""
         if self.motion == "static" or self.speed_mps == 0.0:
             return self.eta0_n.copy()
+        t = t - self.t0_s
         if self.motion == "straight":
             psi = self.eta0_n[2]
             d = self.speed_mps * t
