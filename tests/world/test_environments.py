@@ -114,3 +114,11 @@ def test_world_mesh_of_every_environment_is_closed():
 def test_bad_world_tables(table, message):
     with pytest.raises(ValueError, match=message):
         build_world(table)
+
+
+def test_yaml_scenario(tmp_path):
+    pytest.importorskip("yaml")
+    p = tmp_path / "pond.yaml"
+    p.write_text("world:\n  water: {circle: [0, 0, 50]}\n  depth_m: 3\nvessels:\n  - {type: milliampere}\n")
+    s = load_world(p)
+    assert s.name == "pond" and s.depth_at(np.zeros(2)) == pytest.approx(3.0)

@@ -58,9 +58,7 @@ def test_same_seed_same_world_bit_for_bit():
 
 @pytest.mark.parametrize("seed", [0, 7, 99])
 def test_long_channels_and_custom_ranges(seed):
-    port = generate_port(
-        segments=20, seed=seed, width_m=(40.0, 60.0), length_m=(40.0, 80.0), angle_deg=(-30.0, 30.0)
-    )
+    port = generate_port(segments=20, seed=seed, width_m=(40.0, 60.0), length_m=(40.0, 80.0), angle_deg=(-30.0, 30.0))
     _check_port(port)
     seg = np.hypot(*np.diff(port.centre_n, axis=0).T)
     assert np.all((seg >= 40.0 - 1e-9) & (seg <= 80.0 + 1e-9))
@@ -116,12 +114,20 @@ def test_cli_json_and_plot(tmp_path, capsys):
     ap = argparse.ArgumentParser()
     pcg_cli.register(ap.add_subparsers())
     png = tmp_path / "port.png"
-    args = ap.parse_args(
-        ["pcg", "--seed", "5", "--segments", "6", "--width", "20", "30", "--json", "--plot", str(png)]
-    )
+    args = ap.parse_args(["pcg", "--seed", "5", "--segments", "6", "--width", "20", "30", "--json", "--plot", str(png)])
     assert args.func(args) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) == {"hash", "goals", "min_width_m", "max_width_m", "length_m"}
     assert len(out["goals"]) == 6 and 20.0 <= out["min_width_m"] <= out["max_width_m"] <= 30.0
     assert out["hash"] == generate_port(segments=6, seed=5, width_m=(20.0, 30.0)).scene.geometry_hash()
     assert png.stat().st_size > 1000
+
+
+def test_inlets_valid_over_many_seeds():
+    for seed in range(100):
+        port = generate_port(segments=8, seed=seed, inlets=2)
+        water = port.scene.water_polygon()
+        quay = port.scene.objects[0].polygon()
+        assert water.is_valid and quay.is_valid and len(port.inlets) == 2
+        assert not quay.intersects(water.buffer(-1e-3))
+        assert water.area > port.channel_polygon.area
