@@ -19,6 +19,7 @@ from shapely.geometry import LineString, Polygon
 from shapely.geometry.base import BaseGeometry
 
 from asvsim.planning.obstacle_map import ObstacleMap
+from asvsim.world.scene import Scene, SceneObject, SemanticClass
 
 __all__ = ["MooredVessel", "ChannelScenario", "default_channel", "rectangle"]
 
@@ -139,6 +140,39 @@ class ChannelScenario:
             out.append(shapely.get_coordinates(pts))
         return np.vstack(out)
 
+    def to_scene(self, name: str = "channel-dwa", bank_height_m: float = 2.0) -> Scene:
+        """The channel as an :class:`asvsim.world.scene.Scene` (for ray-cast sensors such as the radar).
+
+        Objects: ``land`` (the bounds rectangle with the water cut out, ``bank_height_m`` above the
+        water, semantic LAND) and ``moored_<i>`` (VESSEL, 3 m freeboard, 1 m draft, static).
+        """
+        x0, x1, y0, y1 = self.bounds_n()
+        outer = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]])
+        water = np.asarray(self.water().exterior.coords)[:-1]
+        objects = [
+            SceneObject(
+                instance_id=0,
+                name="land",
+                semantic=SemanticClass.LAND,
+                footprint_n=outer,
+                z_top=-bank_height_m,
+                z_bottom=10.0,
+                holes_n=(water,),
+            )
+        ]
+        for i, m in enumerate(self.moored):
+            objects.append(
+                SceneObject(
+                    instance_id=i + 1,
+                    name=f"moored_{i}",
+                    semantic=SemanticClass.VESSEL,
+                    footprint_n=np.asarray(m.polygon().exterior.coords)[:-1],
+                    z_top=-3.0,
+                    z_bottom=1.0,
+                )
+            )
+        return Scene(name=name, objects=tuple(objects), water_n=water, depth=10.0)
+
     def footprint_collides(self, eta_n: np.ndarray, length_m: float, width_m: float) -> bool:
         """Whether an L x W hull at pose ``eta_n`` = [x_n, y_e, psi] leaves the water or hits a vessel."""
         hull = rectangle((float(eta_n[0]), float(eta_n[1])), float(eta_n[2]), length_m, width_m)
@@ -153,32 +187,35 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def default_channel() -> ChannelScenario:
-    """The paper-like channel: 50 m wide, 11 waypoints to (580, 240) m, 8 vessels moored at the banks.
+    """The paper-like channel: 50 m wide, 11 waypoints to (580, 240) m, vessels moored at the banks.
 
-    The moored vessels (20-40 m long, 6-9 m beam) lie along the bank, parallel to the local channel
-    direction, reaching (beam - 0.5) m into the water, alternating between port and starboard banks.
+    Eleven moored vessels (20-40 m long, 6-9 m beam) lie along the banks, parallel to the local channel
+    direction, alternating between port and starboard; where two are rafted abreast they reach up to
+    17.5 m into the water, so the centreline passes within 7.5 m of them and the planner has to leave
+    the global path to keep clear.
     """
     base = ChannelScenario()
     path = base.path_n
     half = 0.5 * base.width_m
-    # (segment index, fraction along it, side +1 starboard / -1 port, length, beam)
+    # (segment index, fraction along it, side +1 starboard / -1 port, length, beam, rafted abreast)
     layout = [
-        (1, 0.5, +1, 30.0, 7.0),
-        (2, 0.6, -1, 25.0, 6.0),
-        (3, 0.4, +1, 40.0, 8.0),
-        (4, 0.7, -1, 30.0, 7.0),
-        (5, 0.5, +1, 20.0, 6.0),
-        (6, 0.5, -1, 35.0, 9.0),
-        (7, 0.4, +1, 30.0, 7.0),
-        (8, 0.6, -1, 25.0, 6.0),
+        (1, 0.5, +1, 30.0, 7.0, 1),
+        (2, 0.6, -1, 25.0, 6.0, 2),
+        (3, 0.4, +1, 40.0, 8.0, 1),
+        (4, 0.7, -1, 30.0, 7.0, 2),
+        (5, 0.5, +1, 20.0, 6.0, 1),
+        (6, 0.5, -1, 35.0, 9.0, 1),
+        (7, 0.4, +1, 30.0, 8.0, 2),
+        (8, 0.6, -1, 25.0, 6.0, 1),
     ]
     moored = []
-    for seg, frac, side, length, beam in layout:
+    for seg, frac, side, length, beam, rafted in layout:
         a, b = path[seg], path[seg + 1]
         d = _unit(b - a)
         normal_stb = np.array([-d[1], d[0]])
-        centre = a + frac * (b - a) + side * (half - 0.5 * beam + 0.5) * normal_stb
-        moored.append(
-            MooredVessel((float(centre[0]), float(centre[1])), float(np.arctan2(d[1], d[0])), length, beam)
-        )
+        heading = float(np.arctan2(d[1], d[0]))
+        for row in range(rafted):
+            offset = half + 0.5 - (row + 0.5) * beam
+            centre = a + frac * (b - a) + side * offset * normal_stb
+            moored.append(MooredVessel((float(centre[0]), float(centre[1])), heading, length, beam))
     return ChannelScenario(moored=tuple(moored))

@@ -10,15 +10,19 @@ over N vessels:
 
        X = -d_u(v_d) + m_11 (k_u (v_d - u) + k_iu I_u),   d_u(u) = X_u u + X_uu |u| u + X_uuu u^3
        N = -d_r(omega_d) + m_33 (k_r (omega_d - r) + k_ir I_r),   d_r(r) = N_r r + N_rr |r| r + N_rrr r^3
-       Y = 0 (no sway force is requested)
+       Y = -m_22 k_v v   (sway is damped towards 0, so the vessel moves along its heading)
+
+   The sway term uses the azimuth thrusters' side force: without it the MilliAmpere model slips
+   sideways at up to 1 m/s in gentle turns (its ``m u r`` term against weak sway damping), far from the
+   planners' motion along the heading. ``k_v = 0`` requests no sway force.
 
    with the integrators ``I_u``, ``I_r`` of the errors clamped to +-``integral_limit``.
 2. **Thrust allocation.** The generalised force ``tau = [X, Y, N]`` is distributed over the K thrusters
    with the minimum-norm solution ``f = B^+ tau`` of ``B f = tau``, where ``f`` stacks each thruster's
    body force (fx_k, fy_k) and ``B`` has columns ``[1, 0, -y_k]`` and ``[0, 1, x_k]`` (yaw moment
-   ``x fy - y fx``). If a thruster would exceed ``max_thrust_n``, the yaw part is kept and the surge part
-   scaled down until every thruster fits (yaw priority); if the yaw part alone does not fit it is scaled
-   too.
+   ``x fy - y fx``). If a thruster would exceed ``max_thrust_n``, the sway-and-yaw part is kept and the
+   surge part scaled down until every thruster fits (yaw priority); if the sway-and-yaw part alone does
+   not fit it is scaled too.
 3. **Normalisation.** ``s_k = |f_k| / max_thrust_n``, ``theta_k = atan2(fy_k, fx_k)``,
    ``a_k = 0.5 + theta_k / (2 max_angle_rad)``.
 
@@ -46,10 +50,11 @@ class SpeedYawRateGains:
     k_iu: float = 0.05
     k_r: float = 2.0
     k_ir: float = 0.2
+    k_v: float = 1.0
     integral_limit: float = 2.0
 
     def __post_init__(self) -> None:
-        for name in ("k_u", "k_iu", "k_r", "k_ir", "integral_limit"):
+        for name in ("k_u", "k_iu", "k_r", "k_ir", "k_v", "integral_limit"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name}: must be a finite number >= 0, got {value!r}")
@@ -64,9 +69,7 @@ class SpeedYawRateController:
     def __init__(self, dynamics: VesselDynamics, gains: SpeedYawRateGains | None = None, n: int = 1) -> None:
         params = dynamics.params
         if params.model != "fossen":
-            raise ValueError(
-                f"dynamics: the controller needs a Fossen-model vessel, got model {params.model!r}"
-            )
+            raise ValueError(f"dynamics: the controller needs a Fossen-model vessel, got model {params.model!r}")
         bad = [k for k, t in enumerate(params.thrusters) if t.max_angle_rad < math.pi - 1e-9]
         if bad:
             raise ValueError(
@@ -77,6 +80,7 @@ class SpeedYawRateController:
         self.gains = gains if gains is not None else SpeedYawRateGains()
         m = np.asarray(params.mass_matrix, dtype=np.float64)
         self._m11 = float(m[0, 0])
+        self._m22 = float(m[1, 1])
         self._m33 = float(m[2, 2])
         d = params.damping
         self._xu = (float(d["X_u"]), float(d["X_uu"]), float(d["X_uuu"]))
@@ -98,8 +102,8 @@ class SpeedYawRateController:
 
     def generalized_force(
         self, nu_b: np.ndarray, v_d: np.ndarray, omega_d: np.ndarray, dt: float, integral: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(X (N,), N (N,), new integral (N, 2)) for body velocities ``nu_b`` (N, 3) and the setpoints."""
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """(X, Y, N (each (N,)), new integral (N, 2)) for body velocities ``nu_b`` (N, 3) and setpoints."""
         g = self.gains
         u, r = nu_b[:, 0], nu_b[:, 2]
         e_u = v_d - u
@@ -111,16 +115,19 @@ class SpeedYawRateController:
         damp_r = nr * omega_d + nrr * np.abs(omega_d) * omega_d + nrrr * omega_d**3
         force_x = -damp_u + self._m11 * (g.k_u * e_u + g.k_iu * integ[:, 0])
         moment_n = -damp_r + self._m33 * (g.k_r * e_r + g.k_ir * integ[:, 1])
-        return force_x, moment_n, integ
+        force_y = -self._m22 * g.k_v * nu_b[:, 1]
+        return force_x, force_y, moment_n, integ
 
-    def allocate(self, force_x: np.ndarray, moment_n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Thruster forces (N, K, 2) [fx, fy] in N for surge force ``force_x`` and yaw moment ``moment_n``.
+    def allocate(self, force_x: np.ndarray, moment_n: np.ndarray, force_y: np.ndarray | None = None) -> np.ndarray:
+        """Thruster forces (N, K, 2) [fx, fy] (N) for surge force ``force_x``, yaw moment ``moment_n``
+        and sway force ``force_y`` (default 0), each (N,).
 
-        Minimum-norm allocation with yaw priority under ``max_thrust_n`` (module doc, step 2).
+        Minimum-norm allocation with sway-and-yaw priority under ``max_thrust_n`` (module doc, step 2).
         """
         n = force_x.shape[0]
         zeros = np.zeros(n)
-        f_yaw = (np.stack([zeros, zeros, moment_n], axis=1) @ self._b_pinv.T).reshape(n, self._k, 2)
+        fy = zeros if force_y is None else force_y
+        f_yaw = (np.stack([zeros, fy, moment_n], axis=1) @ self._b_pinv.T).reshape(n, self._k, 2)
         f_surge = (np.stack([force_x, zeros, zeros], axis=1) @ self._b_pinv.T).reshape(n, self._k, 2)
         fmax = self._fmax[None, :]
         # scale the yaw part alone into the limits first
@@ -160,5 +167,5 @@ class SpeedYawRateController:
             self.reset(n)
         v = np.broadcast_to(np.asarray(v_d, dtype=np.float64), (n,))
         w = np.broadcast_to(np.asarray(omega_d, dtype=np.float64), (n,))
-        force_x, moment_n, self.integral = self.generalized_force(nu, v, w, dt, self.integral)
-        return self.normalise(self.allocate(force_x, moment_n))
+        force_x, force_y, moment_n, self.integral = self.generalized_force(nu, v, w, dt, self.integral)
+        return self.normalise(self.allocate(force_x, moment_n, force_y))

@@ -144,21 +144,16 @@ class DWAConfig:
         if not problems:
             if not 0 <= self.min_speed_mps < self.max_speed_mps:
                 problems.append(
-                    f"min_speed_mps: must be in [0, max_speed_mps={self.max_speed_mps}), "
-                    f"got {self.min_speed_mps}"
+                    f"min_speed_mps: must be in [0, max_speed_mps={self.max_speed_mps}), got {self.min_speed_mps}"
                 )
             for name in ("goal_weight", "speed_weight", "obstacle_weight"):
                 if not 0 <= getattr(self, name) < math.inf:
                     problems.append(f"{name}: must be finite and >= 0, got {getattr(self, name)}")
             if self.collision_distance_m is not None and not 0 <= self.collision_distance_m < math.inf:
-                problems.append(
-                    f"collision_distance_m: must be None or finite >= 0, got {self.collision_distance_m}"
-                )
+                problems.append(f"collision_distance_m: must be None or finite >= 0, got {self.collision_distance_m}")
             steps = self.horizon_s / self.dt_s
             if abs(steps - round(steps)) > 1e-6 or round(steps) < 1:
-                problems.append(
-                    f"horizon_s: must be a positive multiple of dt_s={self.dt_s}, got {self.horizon_s}"
-                )
+                problems.append(f"horizon_s: must be a positive multiple of dt_s={self.dt_s}, got {self.horizon_s}")
         if problems:
             raise ValueError("invalid DWAConfig: " + "; ".join(problems))
 
@@ -179,9 +174,7 @@ class DWAConfig:
         return replace(self, max_accel_mps2=1e9, max_yaw_accel_rad_s2=1e9)
 
 
-def dynamic_window(
-    speed_mps: float, yaw_rate_rad_s: float, config: DWAConfig
-) -> tuple[float, float, float, float]:
+def dynamic_window(speed_mps: float, yaw_rate_rad_s: float, config: DWAConfig) -> tuple[float, float, float, float]:
     """The dynamic window (v_lo, v_hi, omega_lo, omega_hi) in m/s and rad/s.
 
     The velocity limits intersected with what the accelerations reach within ``dt_s`` of the current
@@ -210,14 +203,10 @@ def _arange(lo: float, hi: float, step: float) -> np.ndarray:
     return grid
 
 
-def candidate_grid(
-    speed_mps: float, yaw_rate_rad_s: float, config: DWAConfig
-) -> tuple[np.ndarray, np.ndarray]:
+def candidate_grid(speed_mps: float, yaw_rate_rad_s: float, config: DWAConfig) -> tuple[np.ndarray, np.ndarray]:
     """Candidate speeds (Nv,) [m/s] and yaw rates (Nw,) [rad/s]: ``arange`` over the dynamic window."""
     v_lo, v_hi, w_lo, w_hi = dynamic_window(speed_mps, yaw_rate_rad_s, config)
-    return _arange(v_lo, v_hi, config.speed_resolution_mps), _arange(
-        w_lo, w_hi, config.yaw_rate_resolution_rad_s
-    )
+    return _arange(v_lo, v_hi, config.speed_resolution_mps), _arange(w_lo, w_hi, config.yaw_rate_resolution_rad_s)
 
 
 @dataclass(frozen=True)

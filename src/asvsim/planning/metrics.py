@@ -65,9 +65,7 @@ def _points(p_n: np.ndarray) -> np.ndarray:
     return p[:, :2]
 
 
-def segment_errors(
-    p_n: np.ndarray, psi_rad: np.ndarray, start_n: np.ndarray, end_n: np.ndarray
-) -> PathErrors:
+def segment_errors(p_n: np.ndarray, psi_rad: np.ndarray, start_n: np.ndarray, end_n: np.ndarray) -> PathErrors:
     """Errors to the straight segment ``start_n -> end_n``.
 
     Args:
@@ -118,9 +116,7 @@ def circle_errors(
     return PathErrors(arc, np.full_like(arc, np.nan), cross, heading, alpha)
 
 
-def waypoint_errors(
-    p_n: np.ndarray, psi_rad: np.ndarray, path_n: np.ndarray, active_index: np.ndarray
-) -> PathErrors:
+def waypoint_errors(p_n: np.ndarray, psi_rad: np.ndarray, path_n: np.ndarray, active_index: np.ndarray) -> PathErrors:
     """Errors to the active leg of a waypoint path, sample by sample.
 
     ``path_n`` (P, 2) is the start followed by the waypoints; ``active_index`` (N,) int is the index in

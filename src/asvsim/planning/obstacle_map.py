@@ -143,9 +143,7 @@ class ObstacleMap:
     def snap(self, points_n: np.ndarray) -> np.ndarray:
         """The centre (m, NED) of the cell each point is looked up in: (..., 2)."""
         i, j = self.cell_index(points_n)
-        return np.stack(
-            [self.origin_n[0] + i * self.resolution_m, self.origin_n[1] + j * self.resolution_m], axis=-1
-        )
+        return np.stack([self.origin_n[0] + i * self.resolution_m, self.origin_n[1] + j * self.resolution_m], axis=-1)
 
     def distance(self, points_n: np.ndarray) -> np.ndarray:
         """Distance (m) from each point (snapped to its cell) to the nearest obstacle cell: shape (...)."""
@@ -167,9 +165,7 @@ class ObstacleMap:
     def obstacle_points(self) -> np.ndarray:
         """(M, 2) NED centres (m) of the occupied cells (the obstacle list a point-based planner uses)."""
         i, j = np.nonzero(self.occupied)
-        return np.stack(
-            [self.origin_n[0] + i * self.resolution_m, self.origin_n[1] + j * self.resolution_m], axis=-1
-        )
+        return np.stack([self.origin_n[0] + i * self.resolution_m, self.origin_n[1] + j * self.resolution_m], axis=-1)
 
     def is_occupied(self, points_n: np.ndarray) -> np.ndarray:
         """Whether the cell of each point is occupied: bool (...)."""
