@@ -143,6 +143,15 @@ def test_killed_runs_resume_to_identical_bytes_and_sharding_invariant(reference:
     assert tree(sharded) == tree(reference)
 
 
+def test_ray_gives_the_same_bytes(reference: Path, tmp_path: Path):
+    pytest.importorskip("ray")
+    out = tmp_path / "ray"
+    env = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    subprocess.run(cli(out, "--ray", "local"), check=True, timeout=300, env=env,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    assert tree(out) == tree(reference)
+
+
 def test_resume_refuses_other_arguments(reference: Path, tmp_path: Path):
     cfg = DatasetConfig.from_json(json.loads((reference / "config.json").read_text()))
     other = DatasetConfig(**{**cfg.to_json(), "seed": 6, "box_classes": cfg.box_classes})

@@ -70,6 +70,8 @@ from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_me
 FORMAT = "asvsim-dataset/1"
 POSE_MODES = ("random", "path")
 FRAME_FILES = ("rgb", "depth", "segmentation", "instance", "semantic")
+RADAR_RANGE_M = 400.0
+RADAR_IMAGE_PX = 512
 
 
 def _class_names() -> list[str]:
@@ -264,6 +266,8 @@ class DatasetWorld:
                 if b is not None:
                     self.static_boxes3d[i] = b
         self._lidar = self._make_lidar() if cfg.lidar else None
+        self._radar = self._make_radar() if cfg.radar else None
+        self._nav = self._make_nav()
 
     def _make_lidar(self):  # noqa: ANN202
         try:
@@ -275,6 +279,31 @@ class DatasetWorld:
             return None
         lidar = Lidar(LidarCfg(mount=SensorMount(p_bs_b=(0.0, 0.0, -self.mast_m))))
         return lidar, SceneCaster(self.static_mesh)
+
+    def _make_radar(self):  # noqa: ANN202
+        try:
+            from asvsim.sensors.frames import SensorMount
+            from asvsim.sensors.radar import Radar
+            from asvsim.sensors.radar_cfg import RadarCfg
+            from asvsim.sensors.raycast import SceneCaster
+        except ImportError:
+            return None
+        rcfg = RadarCfg(
+            range_m=RADAR_RANGE_M,
+            min_range_m=5.0,
+            image_size_px=RADAR_IMAGE_PX,
+            mount=SensorMount(p_bs_b=(0.0, 0.0, -self.mast_m - 0.5)),
+        )
+        return rcfg, Radar, SceneCaster(self.static_mesh)
+
+    def _make_nav(self):  # noqa: ANN202
+        try:
+            from asvsim.sensors.gnss import ned_to_geodetic
+            from asvsim.sensors.gnss_cfg import GnssCfg
+            from asvsim.sensors.imu import Imu
+        except ImportError:
+            return None
+        return ned_to_geodetic, GnssCfg().origin, Imu
 
     # --- frame state (pure functions of seed and k) ------------------------------------------
     def ego_pose(self, k: int, rng: np.random.Generator) -> np.ndarray:
@@ -403,6 +432,7 @@ class DatasetWorld:
             )
         files[f"yolo/{name}.txt"] = ("\n".join(yolo) + ("\n" if yolo else "")).encode()
         lidar_info = self._lidar_files(name, ego, dyn, t, files)
+        radar_info = self._radar_files(name, ego, dyn, t, files, k)
         u = cfg.speed_mps if cfg.poses == "path" else 0.0
         labels = {
             "frame": k,
@@ -419,6 +449,8 @@ class DatasetWorld:
             "traffic": [None if tr is None else asdict(tr) for tr in traffic],
             "boxes": boxes,
             "lidar": lidar_info,
+            "radar": radar_info,
+            "nav": self._nav_row(ego, u, t),
         }
         files[f"labels/{name}.json"] = (json.dumps(labels, sort_keys=True, indent=1) + "\n").encode()
         return files
@@ -455,6 +487,53 @@ class DatasetWorld:
             "rays": int(hit.size),
             "frame": "sensor (x fwd, y right, z down)",
             "p_ns_n": [float(x) for x in scan.p_ns_n[0]],
+        }
+
+    def _radar_files(self, name: str, ego: np.ndarray, dyn: TriangleMesh, t: float, files: dict, k: int) -> dict | None:
+        if self._radar is None:
+            return None
+        from asvsim.sensors.frames import BodyPose
+
+        rcfg, radar_cls, caster = self._radar
+        # A fresh radar per frame, its clutter / noise drawn from the frame's own stream.
+        radar = radar_cls(rcfg, rng=np.random.default_rng(np.random.SeedSequence([self.cfg.seed, 3, k])))
+        caster.set_dynamic(dyn)
+        rd = radar.measure(caster, BodyPose.from_eta(ego[None]), self.objects, time_s=t)
+        det = rd.detections[0]
+        img = np.round(np.clip(np.asarray(rd.image[0], dtype=np.float64), 0.0, 1.0) * 255.0).astype(np.uint8)
+        files[f"radar/{name}.png"] = encode_png(img)
+        return {
+            "mode": rd.mode,
+            "range_m": rcfg.range_m,
+            "metres_per_pixel": float(rd.metres_per_pixel),
+            "display_heading_rad": float(rd.display_heading_rad[0]),
+            "p_radar_n": [float(x) for x in rd.p_radar_n[0]],
+            "detections": [
+                {"position_n": [float(v) for v in p], "range_m": float(r), "bearing_rad": float(b), "area_m2": float(a)}
+                for p, r, b, a in zip(det.position_n, det.range_m, det.bearing_rad, det.area_m2, strict=True)
+            ],
+        }
+
+    def _nav_row(self, ego: np.ndarray, u: float, t: float) -> dict | None:
+        """Ground-truth GNSS fix (lat/lon/alt of the body origin) and IMU output (noise-free) of the
+        ego: straight, steady motion at surge `u` (path mode) or at rest (random poses)."""
+        if self._nav is None:
+            return None
+        from asvsim.sensors.frames import BodyPose
+
+        to_geo, origin, imu_cls = self._nav
+        pose = BodyPose.from_eta(ego[None])
+        lat, lon, alt = to_geo(pose.p_nb_n, origin)
+        imu = imu_cls().measure(time_s=t, pose=pose, omega_b=np.zeros((1, 3)), a_b=np.zeros((1, 3)))
+        c, s = math.cos(ego[2]), math.sin(ego[2])
+        return {
+            "latitude_deg": float(np.ravel(lat)[0]),
+            "longitude_deg": float(np.ravel(lon)[0]),
+            "altitude_m": float(np.ravel(alt)[0]),
+            "velocity_n": [u * c, u * s, 0.0],
+            "imu_angular_velocity_b": [float(x) for x in imu.angular_velocity_b[0]],
+            "imu_linear_acceleration_b": [float(x) for x in imu.linear_acceleration_b[0]],
+            "imu_orientation_wxyz": [float(x) for x in imu.orientation_wxyz[0]],
         }
 
 
@@ -594,7 +673,10 @@ def merge_dataset(cfg: DatasetConfig, out_dir: str | os.PathLike) -> dict:
     out = Path(out_dir)
     cls_names = _class_names()
     images, anns = [], []
-    nav = ["frame,time_s,x_n,y_n,psi_rad,u_mps,v_mps,r_radps"]
+    nav = [
+        "frame,time_s,x_n,y_n,psi_rad,u_mps,v_mps,r_radps,latitude_deg,longitude_deg,altitude_m,"
+        "gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z"
+    ]
     for k in range(cfg.frames):
         lab = json.loads((out / "labels" / f"{k:06d}.json").read_text())
         images.append(
@@ -620,7 +702,12 @@ def merge_dataset(cfg: DatasetConfig, out_dir: str | os.PathLike) -> dict:
                 }
             )
         e = lab["ego"]
-        nav.append(",".join([str(k), repr(float(lab["time_s"]))] + [repr(float(x)) for x in e["eta_n"] + e["nu_b"]]))
+        row = [float(lab["time_s"])] + e["eta_n"] + e["nu_b"]
+        nv = lab.get("nav")
+        if nv is not None:
+            row += [nv["latitude_deg"], nv["longitude_deg"], nv["altitude_m"]]
+            row += nv["imu_angular_velocity_b"] + nv["imu_linear_acceleration_b"]
+        nav.append(",".join([str(k)] + [repr(float(x)) for x in row]))
     coco = {
         "info": {"description": f"asvsim dataset of {cfg.scenario}", "version": FORMAT},
         "images": images,

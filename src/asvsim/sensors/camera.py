@@ -527,3 +527,102 @@ class CameraRig:
         for r in self._renderers.values():
             r.release()
         self._renderers.clear()
+
+
+class CameraSensor:
+    """The cameras of one simulated vessel, as a `Simulator` sensor (`sim.attach_sensor(vessel, s)`).
+
+    Reads only the simulator's public API (`scene`, `dynamic_meshes()`, `all_objects()`,
+    `vessel_state()`, `vessel_params()`, `air_draft()`). `capture()` renders on demand (what the RPC
+    server's simGetImages calls); with `capture_on_update=True` every update also captures all
+    cameras into `data` ({camera name: CameraData}).
+
+    Args:
+        cameras: camera configs; default the five vessel cameras sized for the vessel (mast
+            0.5 m above its air draft), made at the first use.
+        name: sensor name.
+        update_period_s: seconds between updates (>= 0).
+        image_types: image types captured on update.
+        lighting: sun, sky and fog (default `Lighting.at(11.0)`).
+        capture_on_update: capture on every update (costly) or only on demand.
+        width, height, fov_rad: size and FOV of the default cameras (AirSim defaults 256 x 144, 90 deg).
+    """
+
+    def __init__(
+        self,
+        cameras: Sequence[CameraConfig] | None = None,
+        *,
+        name: str = "cameras",
+        update_period_s: float = 0.1,
+        image_types: Sequence[int] = (ImageType.SCENE, ImageType.DEPTH_PLANAR, ImageType.SEGMENTATION),
+        lighting: Lighting | None = None,
+        capture_on_update: bool = False,
+        width: int = 256,
+        height: int = 144,
+        fov_rad: float = math.pi / 2,
+    ) -> None:
+        if not (isinstance(update_period_s, float | int) and math.isfinite(update_period_s) and update_period_s >= 0):
+            raise ValueError(f"update_period_s must be >= 0 s, got {update_period_s!r}")
+        outputs_for(image_types)
+        self.name = name
+        self.update_period_s = float(update_period_s)
+        self.image_types = tuple(int(t) for t in image_types)
+        self.lighting = lighting or Lighting.at(11.0)
+        self.capture_on_update = bool(capture_on_update)
+        self._cameras = None if cameras is None else tuple(cameras)
+        self._size = (width, height, fov_rad)
+        CameraConfig("check", width, height, fov_rad)
+        self._rig: CameraRig | None = None
+        self._scene = None
+        self._data: dict[str, CameraData] | None = None
+
+    @property
+    def data(self) -> dict[str, CameraData] | None:
+        """The last captures by camera name (only with `capture_on_update`), or None."""
+        return self._data
+
+    def reset(self) -> None:
+        """Forget the last captures."""
+        self._data = None
+
+    def rig(self, sim: object, vessel_name: str) -> CameraRig:
+        """The rig for the simulator's current scene (built at the first use, rebuilt on a new scene)."""
+        scene = sim.scene  # type: ignore[attr-defined]
+        if self._rig is None or scene is not self._scene:
+            cams = self._cameras
+            if cams is None:
+                p = sim.vessel_params(vessel_name)  # type: ignore[attr-defined]
+                mast = float(sim.air_draft(vessel_name)) + 0.5  # type: ignore[attr-defined]
+                w, h, fov = self._size
+                cams = default_vessel_cameras(w, h, fov, float(p.length_m), mast)
+            if self._rig is not None:
+                cams = tuple(self._rig.cameras.values())
+                self._rig.release()
+            self._rig = CameraRig(scene.static_mesh(), scene.objects, cams, self.lighting)
+            self._scene = scene
+        return self._rig
+
+    def capture(
+        self, sim: object, vessel_name: str, camera: str, image_types: Sequence[int] | None = None
+    ) -> CameraData:
+        """Render one camera of the vessel now (other vessels and traffic included)."""
+        rig = self.rig(sim, vessel_name)
+        st = sim.vessel_state(vessel_name)  # type: ignore[attr-defined]
+        return rig.capture(
+            camera,
+            np.asarray(st.eta_n, dtype=float),
+            time_s=float(sim.time_s),  # type: ignore[attr-defined]
+            dynamic_mesh=sim.dynamic_meshes(),  # type: ignore[attr-defined]
+            image_types=self.image_types if image_types is None else image_types,
+            objects=sim.all_objects(),  # type: ignore[attr-defined]
+        )
+
+    def update(self, sim: object, vessel_name: str, t: float) -> None:
+        """Simulator hook: capture every camera when `capture_on_update`, else nothing."""
+        if self.capture_on_update:
+            rig = self.rig(sim, vessel_name)
+            self._data = {n: self.capture(sim, vessel_name, n) for n in rig.cameras}
+
+    def segmentation_names(self, sim: object) -> list[str]:
+        """Object names in segmentation-id order (simListInstanceSegmentationObjects)."""
+        return segmentation_names(sim.all_objects())  # type: ignore[attr-defined]

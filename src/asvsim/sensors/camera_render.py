@@ -319,10 +319,18 @@ class Renderer:
         origin_n: (3,) world NED point subtracted from every vertex before it goes to float32 on the
             GPU (keep it near the scene to keep precision); default the origin.
         backend: moderngl context backend; "egl" (headless, default) or None (the platform default).
+        cull_back_faces: skip triangles seen from behind (meshes have outward normals), so a camera
+            inside a closed solid (its own hull) sees out of it, as a game engine's camera does and
+            as the LiDAR's ray caster skips exits; False draws both sides.
     """
 
     def __init__(
-        self, width: int, height: int, origin_n: np.ndarray | None = None, backend: str | None = "egl"
+        self,
+        width: int,
+        height: int,
+        origin_n: np.ndarray | None = None,
+        backend: str | None = "egl",
+        cull_back_faces: bool = True,
     ) -> None:
         import moderngl
 
@@ -332,6 +340,7 @@ class Renderer:
         self.width = int(width)
         self.height = int(height)
         self.origin_n = np.zeros(3) if origin_n is None else np.asarray(origin_n, dtype=np.float64)
+        self.cull_back_faces = bool(cull_back_faces)
         kwargs = {"backend": backend} if backend else {}
         self.ctx = moderngl.create_standalone_context(require=330, **kwargs)
         ctx = self.ctx
@@ -474,6 +483,12 @@ class Renderer:
         ctx.depth_func = "1"
         self._bg_vao.render(moderngl.TRIANGLES, vertices=3)
         ctx.depth_func = "<"
+        if self.cull_back_faces:
+            # Outward (NED right-hand) winding stays counter-clockwise on screen: the view is a
+            # proper rotation, so front faces are GL's default "ccw".
+            ctx.front_face = "ccw"
+            ctx.cull_face = "back"
+            ctx.enable(moderngl.CULL_FACE)
         if self._static is not None:
             self._static[1].render(moderngl.TRIANGLES, vertices=self._static[2])
         if dynamic is not None and len(dynamic[0].triangles):
