@@ -21,6 +21,7 @@ COMMAND_MODULES = [
     "asvsim.cli.scenario",
     "asvsim.cli.dataset",
     "asvsim.cli.eval_seg",
+    "asvsim.cli.serve",
 ]
 
 
