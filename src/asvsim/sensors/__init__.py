@@ -6,6 +6,7 @@
 | radar | `RadarCfg`, `ClutterCfg` (`radar_cfg`) | `Radar` (`radar`) | `RadarData` (`radar_data`), `RadarDetections` |
 | GNSS | `GnssCfg`, `GeoOrigin` (`gnss_cfg`) | `Gnss` (`gnss`) | `GnssData`, `GnssFixType` (`gnss_data`) |
 | IMU | `ImuCfg` (`imu_cfg`) | `Imu` (`imu`) | `ImuData` (`imu_data`) |
+| camera | `CameraConfig` (`camera`) | `CameraSensor`, `CameraRig` (`camera`) | `CameraData`, `ImageType` (`camera`) |
 
 Every sensor has `name`, `update_period_s`, `reset()`, `update(sim, vessel_name, t)` (the
 `asvsim.sim.Sensor` protocol), a simulator-free `measure(...)` and `data` (the last output).
@@ -15,6 +16,15 @@ Pure parts: `lidar_pattern.scan_pattern(cfg)`, `radar_psf` (PSF renderers), `rad
 y starboard z down; SI units inside, AirSim units only in the `from_airsim_settings` builders.
 """
 
+from asvsim.sensors.camera import (
+    CameraConfig,
+    CameraData,
+    CameraRig,
+    CameraSensor,
+    ImageType,
+    default_vessel_cameras,
+    segmentation_colormap,
+)
 from asvsim.sensors.frames import BodyPose, SensorMount
 from asvsim.sensors.gnss import Gnss
 from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
@@ -37,4 +47,8 @@ __all__ = [
     "AirSimLidarData", "BodyPose", "CasterCache", "ClutterCfg", "GeoOrigin", "Gnss", "GnssCfg", "GnssData",
     "GnssFixType", "Imu", "ImuCfg", "ImuData", "Lidar", "LidarCfg", "LidarData", "MeshCaster", "Radar",
     "RadarCfg", "RadarData", "RadarDetections", "RayHits", "SceneCaster", "SensorMount", "scan_pattern",
+]  # fmt: skip
+__all__ += [
+    "CameraConfig", "CameraData", "CameraRig", "CameraSensor", "ImageType", "default_vessel_cameras",
+    "segmentation_colormap",
 ]  # fmt: skip
