@@ -220,6 +220,8 @@ class Simulator:
         self._air = {n: (self._specs[n].air_draft_m or max(1.5, 0.2 * self._params[n].length_m)) for n in names}
         self._collider = StaticCollider(scene)
         self._env_cache: dict[str, tuple[dict, Disturbances]] = {}
+        self._radius = {n: 0.5 * math.hypot(p.length_m, p.beam_m) for n, p in self._params.items()}
+        self._reset_broad_phase()
         self._default_dist = disturbances or DisturbanceSpec()
         self._traffic_cfg = traffic
         self._traffic_path = None if traffic_path_n is None else np.asarray(traffic_path_n, float)
@@ -370,6 +372,7 @@ class Simulator:
         g.x[i, 0:3] = vals
         if zero_velocity:
             g.x[i, 3:6] = 0.0
+        self._budget[name] = 0.0
 
     def set_disturbances(self, vessel: str | None = None, **values: float) -> None:
         """Change disturbances (DisturbanceSpec fields, SI / rad) for one vessel or (None) for all.
@@ -517,32 +520,54 @@ class Simulator:
     def _detect_collisions(self, before: dict[str, np.ndarray]) -> None:
         t = self.time_s
         poses = {n: self._where[n][0].x[self._where[n][1], 0:3] for n in self._order}
-        hulls = {n: self._hull(n, poses[n]) for n in self._order}
-        radius = {n: 0.5 * math.hypot(self._params[n].length_m, self._params[n].beam_m) for n in self._order}
+        hulls: dict[str, np.ndarray] = {}
+
+        def hull(name: str) -> np.ndarray:
+            if name not in hulls:
+                hulls[name] = self._hull(name, poses[name])
+            return hulls[name]
+
+        radius = self._radius
         traffic_now = [(o, o.pose_at(t)) for o in self._traffic]
-        ids = self._dynamic_ids()
+        ids = None
+        deep = not isinstance(self.scene.depth, Bathymetry)
         for n in self._order:
             p = self._params[n]
-            fp = hulls[n]
-            contact: Contact | None = self._collider.check(fp, self._air[n], p.draft_m)
+            contact: Contact | None = None
+            # Static world, broad phase: a vessel whose centre was `budget` metres further from
+            # every obstacle than its hull radius cannot touch one before moving that far.
+            pos = poses[n][:2]
+            moved = math.hypot(pos[0] - self._last_xy[n][0], pos[1] - self._last_xy[n][1])
+            self._last_xy[n] = (float(pos[0]), float(pos[1]))
+            self._budget[n] -= moved
+            if self._budget[n] <= 0.0:
+                clear = self._collider.clearance(pos, self._air[n], p.draft_m) - radius[n]
+                if clear > 0.05:
+                    self._budget[n] = clear
+                else:
+                    self._budget[n] = 0.0
+                    contact = self._collider.check(hull(n), self._air[n], p.draft_m)
             hull_poly = None
             for o, eta_o in traffic_now:
                 if contact is not None:
                     break
                 r_o = 0.5 * math.hypot(o.length_m, o.beam_m)
-                if math.hypot(*(eta_o[:2] - poses[n][:2])) > radius[n] + r_o:
+                if math.hypot(eta_o[0] - pos[0], eta_o[1] - pos[1]) > radius[n] + r_o:
                     continue
-                hull_poly = hull_poly or Polygon(fp)
-                contact = footprint_contact(fp, Polygon(o.footprint_at(t)), o.name, ids[o.name], o.semantic, hull_poly)
+                ids = ids or self._dynamic_ids()
+                hull_poly = hull_poly or Polygon(hull(n))
+                contact = footprint_contact(hull(n), Polygon(o.footprint_at(t)), o.name, ids[o.name], o.semantic,
+                                            hull_poly)  # fmt: skip
             for m in self._order:
                 if contact is not None:
                     break
-                if m == n or math.hypot(*(poses[m][:2] - poses[n][:2])) > radius[n] + radius[m]:
+                if m == n or math.hypot(*(poses[m][:2] - pos)) > radius[n] + radius[m]:
                     continue
-                hull_poly = hull_poly or Polygon(fp)
-                contact = footprint_contact(fp, Polygon(hulls[m]), m, ids[m], SemanticClass.VESSEL, hull_poly)
-            if contact is None:
-                contact = grounding_contact(self.scene, fp, poses[n][:2], p.draft_m)
+                ids = ids or self._dynamic_ids()
+                hull_poly = hull_poly or Polygon(hull(n))
+                contact = footprint_contact(hull(n), Polygon(hull(m)), m, ids[m], SemanticClass.VESSEL, hull_poly)
+            if contact is None and not (deep and float(self.scene.depth) >= p.draft_m):
+                contact = grounding_contact(self.scene, hull(n), pos, p.draft_m)
             if contact is None:
                 continue
             prev = self._collisions[n]
@@ -554,6 +579,12 @@ class Simulator:
                 g, i = self._where[n]
                 g.x[i, 0:3] = before[g.type][i, 0:3]
                 g.x[i, 3:6] = 0.0
+                self._budget[n] = 0.0
+
+    def _reset_broad_phase(self) -> None:
+        """Forget the static-clearance budgets (after teleports, resets, restores, new scenes)."""
+        self._budget = {n: 0.0 for n in self._order}
+        self._last_xy = {n: (0.0, 0.0) for n in self._order}
 
     # ------------------------------------------------------------------ dynamic objects
     def _dynamic_ids(self) -> dict[str, int]:
@@ -613,6 +644,7 @@ class Simulator:
                 raise ValueError(f"reset seed: must be an integer, got {seed!r}")
             self._rng = np.random.default_rng(int(seed))
         self._k = 0
+        self._reset_broad_phase()
         for g in self._groups.values():
             etas = []
             for n in g.names:
@@ -662,6 +694,7 @@ class Simulator:
             if x.shape != g.x.shape:
                 raise ValueError("restore: snapshot is from a simulator with other vessels")
         self._k = snap.step_count
+        self._reset_broad_phase()
         for g, (x, th, an) in zip(self._groups.values(), snap.groups, strict=True):
             g.x, g.thrust, g.angle = x.copy(), th.copy(), an.copy()
         self._dist = dict(snap.disturbances)

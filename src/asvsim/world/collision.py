@@ -20,6 +20,7 @@ the overlap), the contact normal (unit, world NED, pointing from the obstacle to
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -72,9 +73,7 @@ def footprint_contact(
     inside = shapely.contains_xy(obstacle, footprint_n[:, 0], footprint_n[:, 1])
     pts = shapely.points(footprint_n[inside]) if inside.any() else shapely.points(c[None])
     pen = float(np.max(shapely.distance(pts, boundary))) if inside.any() else 0.0
-    return Contact(
-        name, instance_id, semantic, np.array([c[0], c[1], 0.0]), np.array([normal[0], normal[1], 0.0]), pen
-    )
+    return Contact(name, instance_id, semantic, np.array([c[0], c[1], 0.0]), np.array([normal[0], normal[1], 0.0]), pen)
 
 
 class StaticCollider:
@@ -87,6 +86,25 @@ class StaticCollider:
         for poly in self._polys:
             shapely.prepare(poly)
         self._tree = shapely.STRtree(self._polys)
+        self._trees: dict[tuple[float, float], tuple[shapely.STRtree, list[Polygon]]] = {}
+
+    def clearance(self, xy_n: np.ndarray, air_draft_m: float, draft_m: float) -> float:
+        """Distance (m) from point `xy_n` to the nearest static object whose z-range overlaps a hull
+        of this air draft and draft (0 inside one, inf if there is none)."""
+        key = (float(air_draft_m), float(draft_m))
+        tree = self._trees.get(key)
+        if tree is None:
+            polys = [
+                poly for poly, i in zip(self._polys, self._idx, strict=True)
+                if self.scene.objects[i].overlaps_z(-air_draft_m, draft_m)
+            ]  # fmt: skip
+            tree = self._trees[key] = (shapely.STRtree(polys), polys)
+        strtree, polys = tree
+        if not polys:
+            return math.inf
+        pt = Point(float(xy_n[0]), float(xy_n[1]))
+        _, dist = strtree.query_nearest(pt, return_distance=True, all_matches=False)
+        return float(dist[0])
 
     def check(self, footprint_n: np.ndarray, air_draft_m: float, draft_m: float) -> Contact | None:
         """The deepest contact of the hull with a static object whose z-range it overlaps, or None."""
@@ -96,17 +114,13 @@ class StaticCollider:
             obj = self.scene.objects[self._idx[int(k)]]
             if not obj.overlaps_z(-air_draft_m, draft_m):
                 continue
-            c = footprint_contact(
-                footprint_n, self._polys[int(k)], obj.name, obj.instance_id, obj.semantic, hull
-            )
+            c = footprint_contact(footprint_n, self._polys[int(k)], obj.name, obj.instance_id, obj.semantic, hull)
             if c is not None and (best is None or c.penetration_m > best.penetration_m):
                 best = c
         return best
 
 
-def grounding_contact(
-    scene: Scene, footprint_n: np.ndarray, centre_n: np.ndarray, draft_m: float
-) -> Contact | None:
+def grounding_contact(scene: Scene, footprint_n: np.ndarray, centre_n: np.ndarray, draft_m: float) -> Contact | None:
     """Contact with the bottom where the depth under the hull (centre or outline) is < draft."""
     pts = np.vstack([np.asarray(centre_n, float)[None, :2], footprint_n])
     depth = scene.depth_at(pts)
