@@ -304,3 +304,28 @@ def test_add_traffic_during_run():
     assert sim.collision_info("ego").object_name == "intruder"
     sim.reset()
     assert sim.traffic == ()
+
+
+def test_broad_phase_misses_no_contact():
+    """Step by step, the simulator's contacts equal a brute-force footprint test on every step."""
+    from asvsim.world.collision import StaticCollider
+    from asvsim.world.pcg import generate_port
+    from asvsim.world.scene import hull_footprint
+
+    port = generate_port(segments=4, seed=2, width_m=(12.0, 14.0))
+    sim = Simulator(port.scene, [VesselSpec("ego", "milliampere", tuple(port.start_pose_n))], physics_dt=0.05,
+                    collision_response="none")  # fmt: skip
+    brute = StaticCollider(port.scene)
+    rng = np.random.default_rng(0)
+    hits = 0
+    for k in range(1200):
+        if k % 40 == 0:
+            sim.set_controls("ego", rng.uniform(0.3, 1.0, 2), rng.uniform(0.3, 0.7, 2))
+        before = sim.collision_info("ego").collision_count
+        sim.step()
+        new = sim.collision_info("ego").collision_count > before
+        eta = sim.vessel_state("ego").eta_n
+        expect = brute.check(hull_footprint(5.0, 2.8, eta), sim.air_draft("ego"), 0.5) is not None
+        assert new == expect, (k, eta)
+        hits += expect
+    assert hits > 0  # the random drive did reach the quay
