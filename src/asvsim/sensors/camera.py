@@ -267,12 +267,14 @@ _CLASS_ALBEDO: dict[SemanticClass, tuple[float, float, float]] = {
 
 
 def object_albedo(obj: SceneObject | None) -> np.ndarray:
-    """(3,) linear RGB of an object: its class colour, varied by up to +-15 % per name (stable hash)."""
+    """(3,) linear RGB of an object: its class colour, brightness varied by up to +-20 % and each
+    channel by +-5 % per name (stable hash of the name)."""
     if obj is None:
         return np.array(_CLASS_ALBEDO[SemanticClass.VESSEL])
     base = np.array(_CLASS_ALBEDO.get(SemanticClass(obj.semantic), (0.5, 0.5, 0.5)))
     h = hashlib.sha256(obj.name.encode()).digest()
-    var = 0.85 + 0.3 * np.frombuffer(h[:3], dtype=np.uint8) / 255.0
+    b = np.frombuffer(h[:4], dtype=np.uint8) / 255.0
+    var = (0.8 + 0.4 * b[0]) * (0.95 + 0.1 * b[1:])  # brightness +-20 %, hue +-5 % per channel
     return np.clip(base * var, 0.0, 1.0)
 
 

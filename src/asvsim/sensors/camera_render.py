@@ -101,8 +101,11 @@ void main() {
     vec3 n = normalize(v_normal);
     if (dot(n, d) > 0.0) n = -n;
     float lambert = max(dot(n, u_sun), 0.0);
-    float sky_light = 0.5 + 0.5 * (-n.z);
-    vec3 c = v_albedo * (u_sun_color * lambert + u_zenith * u_ambient * sky_light + 0.04);
+    // Sky light: the zenith colour on up-facing surfaces, the (brighter) horizon on walls, half of
+    // it on down-facing ones (light reflected off the water).
+    float up = -n.z;
+    vec3 sky_light = (up >= 0.0) ? mix(u_horizon, u_zenith, up) : u_horizon * (1.0 + 0.5 * up);
+    vec3 c = v_albedo * (u_sun_color * lambert + sky_light * u_ambient + 0.02);
     o_color = vec4(tonemap(fogged(c, dist)), 1.0);
     o_id = v_id;
     o_depth = dot(rel, u_fwd);
