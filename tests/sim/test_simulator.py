@@ -329,3 +329,11 @@ def test_broad_phase_misses_no_contact():
         assert new == expect, (k, eta)
         hits += expect
     assert hits > 0  # the random drive did reach the quay
+
+
+def test_scenario_environment_reference_keeps_pcg_port():
+    sc = parse_scenario({"world": {"environment": "pcg_port"}, "vessels": [{"type": "milliampere"}],
+                         "traffic": {"static": 2, "dynamic": 1}})  # fmt: skip
+    assert sc.port is not None and sc.traffic_path_n is not None
+    sim = Simulator.from_scenario(sc)
+    assert np.allclose(sim.vessel_state("Vessel1").eta_n, sc.port.start_pose_n) and len(sim.traffic) == 3

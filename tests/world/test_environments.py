@@ -122,3 +122,15 @@ def test_yaml_scenario(tmp_path):
     p.write_text("world:\n  water: {circle: [0, 0, 50]}\n  depth_m: 3\nvessels:\n  - {type: milliampere}\n")
     s = load_world(p)
     assert s.name == "pond" and s.depth_at(np.zeros(2)) == pytest.approx(3.0)
+
+
+def test_world_environment_reference(tmp_path):
+    p = tmp_path / "trip.toml"
+    p.write_text('[world]\nenvironment = "canal"\n[[vessels]]\ntype = "milliampere"\n')
+    assert load_world(p).geometry_hash() == load_world("canal").geometry_hash()
+    loop = tmp_path / "loop.toml"
+    loop.write_text(f'[world]\nenvironment = "{loop}"\n')
+    with pytest.raises(ValueError, match="loop"):
+        load_world(loop)
+    with pytest.raises(ValueError, match="whole world"):
+        build_world({"environment": "lake", "depth_m": 3})

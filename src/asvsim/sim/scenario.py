@@ -115,6 +115,13 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
     if "world" not in data:
         raise ValueError("world: missing the [world] table")
     world = data["world"]
+    for _ in range(8):  # follow `environment` references to the world table they name
+        if not (isinstance(world, dict) and set(world) == {"environment"} and isinstance(world["environment"], str)):
+            break
+        ref, _path = read_scenario_file(world["environment"])
+        if "world" not in ref:
+            raise ValueError(f"world.environment: {world['environment']!r} has no [world] table")
+        world = ref["world"]
     port = None
     if isinstance(world, dict) and "pcg" in world:
         check_keys(world, {"pcg", "name"}, "world")

@@ -24,6 +24,8 @@ any path ending in .toml / .yaml / .yml.
                       deck_thickness_m (default 1.5), piers (list of shapes, default none)
     [world.pcg]       keys of `asvsim.world.pcg.PortParams` (lists for the ranges) instead of all
                       the above: the world is a procedural port channel
+    environment       instead of all the above: the world of a bundled scenario ("lake", "port",
+                      "canal", "pcg_port") or of another scenario file (path)
 Shapes: one of `polygon = [[x, y], ...]`, `box = [cx, cy, length, width, heading_deg]` (length
 along the heading), `circle = [cx, cy, radius]`, `ellipse = [cx, cy, semi_x, semi_y]`.
 
@@ -49,7 +51,7 @@ from asvsim.world.scene import Bathymetry, Scene, SceneObject, SemanticClass
 SHAPE_KEYS = ("polygon", "box", "circle", "ellipse")
 WORLD_KEYS = {
     "name", "water", "depth_m", "bathymetry_cell_m", "shore_margin_m", "shore_height_m", "shore_class",
-    "quay_thickness_m", "quay_height_m", "shoals", "objects", "bridges", "pcg", *SHAPE_KEYS,
+    "quay_thickness_m", "quay_height_m", "shoals", "objects", "bridges", "pcg", "environment", *SHAPE_KEYS,
 }  # fmt: skip
 OBJECT_KEYS = {"name", "class", "height_m", "bottom_m", *SHAPE_KEYS}
 BRIDGE_KEYS = {"name", "deck", "clearance_m", "deck_thickness_m", "piers"}
@@ -62,9 +64,7 @@ def check_keys(table: Any, allowed: set[str] | tuple[str, ...], where: str) -> d
         raise ValueError(f"{where}: must be a table, got {type(table).__name__}")
     unknown = sorted(set(table) - set(allowed))
     if unknown:
-        raise ValueError(
-            f"{where}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}"
-        )
+        raise ValueError(f"{where}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(sorted(allowed))}")
     return table
 
 
@@ -139,6 +139,20 @@ def _rings(geom: Any) -> list[Polygon]:
 def build_world(table: dict, where: str = "world", default_name: str = "world") -> Scene:
     """Build a Scene from a `[world]` table (see the module docstring); raises ValueError naming fields."""
     check_keys(table, WORLD_KEYS, where)
+    if "environment" in table:
+        others = sorted(set(table) - {"environment"})
+        if others:
+            raise ValueError(f"{where}: 'environment' names a whole world; remove {', '.join(others)}")
+        env = table["environment"]
+        if not isinstance(env, str) or not env:
+            raise ValueError(f"{where}.environment: must be a bundled name or a file path, got {env!r}")
+        if _depth[0] > 8:
+            raise ValueError(f"{where}.environment: worlds refer to each other in a loop ({env!r})")
+        _depth[0] += 1
+        try:
+            return load_world(env)
+        finally:
+            _depth[0] -= 1
     if "pcg" in table:
         others = sorted(set(table) - {"pcg", "name"})
         if others:
@@ -148,9 +162,7 @@ def build_world(table: dict, where: str = "world", default_name: str = "world") 
     if not isinstance(name, str) or not name:
         raise ValueError(f"{where}.name: must be a non-empty string, got {name!r}")
     if "water" not in table:
-        raise ValueError(
-            f"{where}.water: required (a shape table, e.g. water = {{ polygon = [[x, y], ...] }})"
-        )
+        raise ValueError(f"{where}.water: required (a shape table, e.g. water = {{ polygon = [[x, y], ...] }})")
     water = shape(check_keys(table["water"], SHAPE_KEYS, f"{where}.water"), f"{where}.water")
     water_poly = Polygon(water)
     depth = number(table, "depth_m", where, 10.0, lo=0.0, lo_open=True)
@@ -192,9 +204,7 @@ def build_world(table: dict, where: str = "world", default_name: str = "world") 
         top = number(o, "height_m", w, 2.0)
         bottom = number(o, "bottom_m", w, bottom_default)
         if not -top < bottom:
-            raise ValueError(
-                f"{w}: height_m ({top}) must be > -bottom_m ({bottom}): the object has no extent"
-            )
+            raise ValueError(f"{w}: height_m ({top}) must be > -bottom_m ({bottom}): the object has no extent")
         add(o["name"], cls, shape(o, w), -top, bottom)
 
     bridges = table.get("bridges", [])
@@ -228,9 +238,7 @@ def build_world(table: dict, where: str = "world", default_name: str = "world") 
         nx = int(math.ceil((x1 - x0) / cell)) + 1
         ny = int(math.ceil((y1 - y0) / cell)) + 1
         if nx * ny > 4_000_000:
-            raise ValueError(
-                f"{where}.bathymetry_cell_m: {cell} m gives a {nx}x{ny} grid; use a coarser cell"
-            )
+            raise ValueError(f"{where}.bathymetry_cell_m: {cell} m gives a {nx}x{ny} grid; use a coarser cell")
         gx, gy = np.meshgrid(x0 + cell * np.arange(nx), y0 + cell * np.arange(ny), indexing="ij")
         grid = np.full((nx, ny), depth)
         for i, s in enumerate(shoals):
@@ -241,6 +249,9 @@ def build_world(table: dict, where: str = "world", default_name: str = "world") 
             grid[inside] = np.minimum(grid[inside], d)
         depth_model = Bathymetry((x0, y0), cell, grid)
     return Scene(name, tuple(objects), water, depth_model, {"source": where})
+
+
+_depth = [0]  # nesting of `environment` references (loop guard)
 
 
 def build_pcg_world(table: dict, where: str = "world.pcg"):
