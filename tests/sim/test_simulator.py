@@ -337,3 +337,11 @@ def test_scenario_environment_reference_keeps_pcg_port():
     assert sc.port is not None and sc.traffic_path_n is not None
     sim = Simulator.from_scenario(sc)
     assert np.allclose(sim.vessel_state("Vessel1").eta_n, sc.port.start_pose_n) and len(sim.traffic) == 3
+
+
+def test_mariner_state_reports_total_speed():
+    sim = Simulator(load_world("lake"), [VesselSpec("m", "mariner", (0.0, 0.0, 0.5))], physics_dt=0.05)
+    st = sim.vessel_state("m")
+    u0 = get_vessel("mariner").design_speed_mps
+    assert st.nu_b[0] == pytest.approx(u0)
+    assert st.velocity_n[:2] == pytest.approx([u0 * math.cos(0.5), u0 * math.sin(0.5)])

@@ -408,7 +408,7 @@ class Simulator:
         nu = x[0, 3:6].copy()
         nu[0] = dyn.speed_through_water(x)[0]
         c, s = math.cos(eta[2]), math.sin(eta[2])
-        u, v, r = x[0, 3], x[0, 4], x[0, 5]
+        u, v, r = nu[0], nu[1], nu[2]  # Mariner: u = U0 + perturbation
         vel = np.array([c * u - s * v, s * u + c * v, 0.0])
         ab = nu_dot[:2] + r * np.array([-v, u])
         acc = np.array([c * ab[0] - s * ab[1], s * ab[0] + c * ab[1], 0.0])
