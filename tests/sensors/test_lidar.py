@@ -114,8 +114,10 @@ def test_sensor_inside_a_solid_sees_beyond_it():
     assert d.labels() == ["quay"] and d.ranges_m[0, 0] == pytest.approx(10.0, abs=0.01)
 
 
-def test_dynamic_mesh_is_nearest_and_replaceable():
-    caster = SceneCaster(box((50, -10, -10), (52, 10, 5), 0))
+@pytest.mark.parametrize("merge_below", [0, 20_000])  # separate or merged Embree scenes
+def test_dynamic_mesh_is_nearest_and_replaceable(merge_below):
+    caster = SceneCaster(box((50, -10, -10), (52, 10, 5), 0), merge_below=merge_below)
+    assert caster.merge == (merge_below > 0)
     cfg = LidarCfg(channels=1, measurements_per_cycle=1, vertical_fov_upper_rad=0.0, range_m=100)
     objs = [SceneObject(0, "quay", SemanticClass.QUAY_WALL), SceneObject(1, "boat", SemanticClass.VESSEL)]
     lidar = Lidar(cfg)
@@ -123,6 +125,8 @@ def test_dynamic_mesh_is_nearest_and_replaceable():
     assert lidar.measure(caster, ORIGIN, objs).labels() == ["boat"]
     caster.set_dynamic(box((60, -1, -2), (65, 1, 1), 1))
     assert lidar.measure(caster, ORIGIN, objs).labels() == ["quay"]
+    caster.set_dynamic(None)
+    assert lidar.measure(caster, ORIGIN, objs).ranges_m[0, 0] == pytest.approx(50.0)
 
 
 def test_range_noise_statistics():

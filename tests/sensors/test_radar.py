@@ -20,6 +20,7 @@ from asvsim.sensors.radar_clutter import (
     k_intensity_cdf,
     k_intensity_sf,
     sample_k_intensity,
+    upwind_ratio,
     ward_k_shape,
 )
 from asvsim.sensors.radar_psf import pixel_centres_m, render_cartesian
@@ -135,6 +136,11 @@ def test_clutter_model_trends():
     assert np.all(git_sigma0(psi, wavelength_m=0.032, wind_speed_mps=12.0) > s)  # and at more wind
     assert np.all(git_sigma0(psi, wavelength_m=0.032, wind_speed_mps=0.0) == 0)
     assert np.all(git_sigma0(psi, wavelength_m=0.032, wind_speed_mps=8.0, look_from_upwind_rad=math.pi) < s)
+    look = np.array([0.5, 1.5, 3.0])
+    for pol in ("H", "V"):
+        full = git_sigma0(psi, wavelength_m=0.032, wind_speed_mps=8.0, look_from_upwind_rad=look, polarisation=pol)
+        up = git_sigma0(psi, wavelength_m=0.032, wind_speed_mps=8.0, polarisation=pol)
+        np.testing.assert_allclose(full, up * upwind_ratio(psi, look, 0.032), rtol=1e-12)
     nu = ward_k_shape(psi, np.full(3, 1000.0))
     assert np.all(np.diff(nu) > 0)
     assert ward_k_shape(psi, np.full(3, 1000.0), polarisation="V")[0] > nu[0]

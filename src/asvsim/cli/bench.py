@@ -15,6 +15,7 @@ BENCHMARKS: dict[str, str] = {
     "dwa": "asvsim.planning.bench:run_benchmark",
     "world": "asvsim.sim.bench:run_benchmark",
     "camera": "asvsim.datasets.bench:run_benchmark",
+    "sensors": "asvsim.sensors.bench:run_benchmark",
 }
 
 

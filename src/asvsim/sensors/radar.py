@@ -31,7 +31,7 @@ from asvsim.sensors.lidar import Lidar
 from asvsim.sensors.lidar_cfg import LidarCfg
 from asvsim.sensors.radar_asvsim import simulate_psf
 from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
-from asvsim.sensors.radar_clutter import clutter_to_noise, sample_k_intensity, ward_k_shape
+from asvsim.sensors.radar_clutter import clutter_to_noise, sample_k_intensity, upwind_ratio, ward_k_shape
 from asvsim.sensors.radar_data import RadarData
 from asvsim.sensors.radar_detect import RadarDetections, detect_blobs
 from asvsim.sensors.radar_psf import polar_lookup, polar_to_cartesian, render_polar
@@ -137,8 +137,10 @@ class RadarRenderer:
         k0 = int(np.searchsorted(self.range_centres_m, cfg.min_range_m))
         look = self.azimuth_centres_rad + heading - cl.wind_from_rad
         r = self.range_centres_m
-        cnr, psi, cell = clutter_to_noise(
-            r[:, None],
+        # range terms on a 1-D grid looking upwind (the maximum over azimuth), the look direction
+        # enters through the GIT factor A_u only (see `upwind_ratio`)
+        cnr0, psi, cell = clutter_to_noise(
+            r,
             antenna_height_m=h,
             wavelength_m=cfg.wavelength_m,
             peak_power_w=cfg.peak_power_w,
@@ -148,26 +150,27 @@ class RadarRenderer:
             noise_figure_db=cfg.noise_figure_db,
             losses_db=cfg.losses_db,
             wind_speed_mps=cl.wind_speed_mps,
-            look_from_upwind_rad=look[None, :],
+            look_from_upwind_rad=0.0,
             polarisation=cl.polarisation,
         )
         if cl.stc_range_m > 0:
-            cnr = cnr * np.minimum(1.0, (r[:, None] / cl.stc_range_m) ** 4)
+            cnr0 = cnr0 * np.minimum(1.0, (r / cl.stc_range_m) ** 4)
         # draw only where the clutter can show (> -20 dB of the noise)
-        significant = np.flatnonzero(cnr.max(axis=1) > 1e-2)
+        significant = np.flatnonzero(cnr0 > 1e-2)
         kmax = int(significant.max()) + 1 if significant.size else 0
         if kmax <= k0:
             return
+        rows = slice(k0, kmax)
+        mean = cnr0[rows, None] * upwind_ratio(psi[rows, None], look[None, :], cfg.wavelength_m)
         if cl.shape_override is not None:
-            nu = np.full((kmax - k0, 1), cl.shape_override)
+            nu = np.full(mean.shape, cl.shape_override)
         else:
             nu = ward_k_shape(
-                psi[k0:kmax],
-                cell[k0:kmax],
+                psi[rows, None],
+                cell[rows, None],
                 polarisation=cl.polarisation,
                 swell_aspect_rad=look[None, :] if cl.swell_term else None,
             )
-        mean = np.broadcast_to(cnr[k0:kmax], (kmax - k0, self.n_azimuth))
         sample = sample_k_intensity(rng, mean, np.broadcast_to(nu, mean.shape)).astype(np.float32)
         ks = np.arange(k0, kmax)[:, None]
         sample[ks >= first[None, :]] = 0.0

@@ -77,6 +77,12 @@ def git_sigma0(
     raise ValueError(f"polarisation must be 'H' or 'V', got {polarisation!r}")
 
 
+def upwind_ratio(grazing_rad: np.ndarray, look_from_upwind_rad: np.ndarray, wavelength_m: float) -> np.ndarray:
+    """sigma0(psi, phi) / sigma0(psi, 0) of the GIT model: A_u(phi) / A_u(0) (both polarisations)."""
+    psi = np.maximum(np.asarray(grazing_rad, dtype=float), 1e-6)
+    return np.exp(0.2 * (np.cos(look_from_upwind_rad) - 1.0) * (1.0 - 2.8 * psi) * (wavelength_m + 0.015) ** -0.4)
+
+
 def ward_k_shape(
     grazing_rad: np.ndarray,
     cell_area_m2: np.ndarray,
@@ -107,9 +113,11 @@ def k_intensity_sf(z: np.ndarray, *, mean: float, shape: float) -> np.ndarray:
     """Survival function P(I > z) of K-distributed intensity (closed form, Bessel K)."""
     z = np.asarray(z, dtype=float)
     x = 2.0 * np.sqrt(shape * np.maximum(z, 0.0) / mean)
-    with np.errstate(invalid="ignore", over="ignore"):
-        sf = 2.0 / special.gamma(shape) * (x / 2.0) ** shape * special.kv(shape, x)
-    return np.where(z <= 0, 1.0, np.nan_to_num(sf, nan=0.0))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # in logs: log 2 - log Gamma(nu) + nu log(x / 2) + log K_nu(x), with K_nu(x) = kve(nu, x) e^-x
+        log_sf = math.log(2.0) - special.gammaln(shape) + shape * np.log(x / 2.0) + np.log(special.kve(shape, x)) - x
+        sf = np.exp(log_sf)
+    return np.where(z <= 0, 1.0, np.clip(np.nan_to_num(sf, nan=0.0), 0.0, 1.0))
 
 
 def k_intensity_cdf(z: np.ndarray, *, mean: float, shape: float) -> np.ndarray:

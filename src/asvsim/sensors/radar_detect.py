@@ -87,7 +87,9 @@ def detect_blobs(
     # a uniform ellipse of semi-axis s has variance s^2 / 4 along it: full length 4 sqrt(var)
     extent = np.stack([4 * np.sqrt(l1), 4 * np.sqrt(l2)], axis=1)
     orient_disp = 0.5 * np.arctan2(2 * suv, suu - svv)  # from the up axis towards the right axis
-    mx = ndimage.maximum(img, labels, index=np.arange(1, n + 1))
+    order = np.argsort(lab, kind="stable")
+    starts = np.searchsorted(lab[order], np.arange(n))
+    mx = np.maximum.reduceat(w[order], starts)
     c, s = np.cos(display_heading_rad), np.sin(display_heading_rad)
     dx_n = c * mu - s * mv
     dy_n = s * mu + c * mv

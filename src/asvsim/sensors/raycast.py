@@ -39,12 +39,13 @@ class RayHits:
         distance: (M,) float64 distance along the unit direction to the hit, metres; `inf` on a miss.
         object_index: (M,) int32 owning object of the hit triangle (`TriangleMesh.object_index`),
             `WATER_INDEX` (-2) on the water surface, `MISS_INDEX` (-1) on a miss.
-        normal_n: (M, 3) float64 unit outward surface normal at the hit, world NED; 0 on a miss.
+        normal_n: (M, 3) float64 unit outward surface normal at the hit, world NED, 0 on a miss;
+            None unless asked for (`normals=True`).
     """
 
     distance: np.ndarray
     object_index: np.ndarray
-    normal_n: np.ndarray
+    normal_n: np.ndarray | None = None
 
     @property
     def hit(self) -> np.ndarray:
@@ -52,26 +53,61 @@ class RayHits:
         return np.isfinite(self.distance)
 
     @staticmethod
-    def misses(m: int) -> RayHits:
+    def misses(m: int, normals: bool = False) -> RayHits:
         """M rays that hit nothing."""
-        return RayHits(np.full(m, np.inf), np.full(m, MISS_INDEX, np.int32), np.zeros((m, 3)))
+        return RayHits(np.full(m, np.inf), np.full(m, MISS_INDEX, np.int32), np.zeros((m, 3)) if normals else None)
 
     def nearest(self, other: RayHits) -> RayHits:
         """Per ray, the nearer of two hit sets (ties keep `self`)."""
         take = other.distance < self.distance
-        return RayHits(
-            np.where(take, other.distance, self.distance),
-            np.where(take, other.object_index, self.object_index).astype(np.int32),
-            np.where(take[:, None], other.normal_n, self.normal_n),
-        )
+        if not take.any():
+            return self
+        dist = self.distance.copy()
+        dist[take] = other.distance[take]
+        obj = self.object_index.copy()
+        obj[take] = other.object_index[take]
+        normal = None
+        if self.normal_n is not None and other.normal_n is not None:
+            normal = self.normal_n.copy()
+            normal[take] = other.normal_n[take]
+        return RayHits(dist, obj, normal)
 
 
-def _unit(directions: np.ndarray) -> np.ndarray:
-    d = np.asarray(directions, dtype=float)
-    norm = np.linalg.norm(d, axis=-1, keepdims=True)
-    if np.any(norm == 0.0) or not np.all(np.isfinite(norm)):
-        raise ValueError("ray directions must be finite and non-zero")
-    return d / norm
+@dataclass(frozen=True)
+class Rays:
+    """M rays prepared once for several casts: unit directions, float64 and float32 copies.
+
+    Attributes:
+        origins_n, directions_n: (M, 3) float64, world NED (directions unit length).
+        max_range_m: (M,) float64 maximum distance, metres.
+        o32, d32, r32: the float32 copies Embree reads.
+    """
+
+    origins_n: np.ndarray
+    directions_n: np.ndarray
+    max_range_m: np.ndarray
+    o32: np.ndarray
+    d32: np.ndarray
+    r32: np.ndarray
+
+    @staticmethod
+    def make(origins_n: np.ndarray, directions_n: np.ndarray, max_range_m: float | np.ndarray) -> Rays:
+        """Validate and normalise; raises ValueError on mismatched shapes or zero directions."""
+        o = np.asarray(origins_n, dtype=float).reshape(-1, 3)
+        d = np.asarray(directions_n, dtype=float).reshape(-1, 3)
+        if len(o) != len(d):
+            raise ValueError(f"origins ({len(o)}) and directions ({len(d)}) differ in length")
+        norm = np.sqrt(np.einsum("ij,ij->i", d, d))
+        if np.any(norm == 0.0) or not np.all(np.isfinite(norm)):
+            raise ValueError("ray directions must be finite and non-zero")
+        if len(norm) and np.abs(norm - 1.0).max() > 1e-12:
+            d = d / norm[:, None]
+        r = np.broadcast_to(np.asarray(max_range_m, dtype=float), (len(o),))
+        return Rays(o, d, r, o.astype(np.float32), d.astype(np.float32), np.ascontiguousarray(r, dtype=np.float32))
+
+    def __len__(self) -> int:
+        """Number of rays."""
+        return int(len(self.origins_n))
 
 
 class MeshCaster:
@@ -106,14 +142,14 @@ class MeshCaster:
             self._normals = np.zeros((0, 3))
             self._scene = None
 
-    def _run(self, o: np.ndarray, d: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _run(self, o: np.ndarray, d: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         res = self._scene.run(o, d, dists=t, output=1)
-        return res["tfar"], res["primID"]
+        return res["tfar"], res["primID"], res["Ng"]
 
-    def _cast_raw(self, o32: np.ndarray, d32: np.ndarray, t32: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def _cast_raw(self, o32: np.ndarray, d32: np.ndarray, t32: np.ndarray) -> tuple[np.ndarray, ...]:
         m = len(o32)
         if self.threads == 1 or m <= _CHUNK:
-            return self._run(o32, d32, t32)
+            return self._run(o32, d32, t32.copy())
         if self._pool is None:
             self._pool = ThreadPoolExecutor(self.threads, thread_name_prefix="asvsim-ray")
         bounds = np.linspace(0, m, max(self.threads, -(-m // _CHUNK)) + 1).astype(int)
@@ -123,7 +159,7 @@ class MeshCaster:
                 zip(bounds[:-1], bounds[1:], strict=True),
             )
         )
-        return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+        return tuple(np.concatenate([p[i] for p in parts]) for i in range(3))
 
     def cast(
         self,
@@ -132,6 +168,7 @@ class MeshCaster:
         max_range_m: float | np.ndarray,
         *,
         cull_backfaces: bool = True,
+        normals: bool = False,
         max_passes: int = 4,
     ) -> RayHits:
         """Nearest hit of each ray within `max_range_m`.
@@ -141,48 +178,53 @@ class MeshCaster:
             directions_n: (M, 3) ray directions (normalised here).
             max_range_m: scalar or (M,) maximum distance, metres.
             cull_backfaces: skip hits where the ray leaves a solid (see module docstring).
+            normals: also return the unit outward normals of the hit triangles.
             max_passes: how many times a culled ray is continued.
         """
-        o = np.asarray(origins_n, dtype=float).reshape(-1, 3)
-        d = _unit(directions_n).reshape(-1, 3)
-        m = len(o)
-        if m != len(d):
-            raise ValueError(f"origins ({m}) and directions ({len(d)}) differ in length")
-        rng = np.broadcast_to(np.asarray(max_range_m, dtype=float), (m,))
+        return self.cast_rays(Rays.make(origins_n, directions_n, max_range_m), cull_backfaces=cull_backfaces,
+                              normals=normals, max_passes=max_passes)  # fmt: skip
+
+    def cast_rays(
+        self, rays: Rays, *, cull_backfaces: bool = True, normals: bool = False, max_passes: int = 4
+    ) -> RayHits:
+        """`cast` for prepared rays."""
+        m = len(rays)
         if self._scene is None or m == 0:
-            return RayHits.misses(m)
-        o32 = np.ascontiguousarray(o, dtype=np.float32)
-        d32 = np.ascontiguousarray(d, dtype=np.float32)
-        tfar, prim = self._cast_raw(o32, d32, np.ascontiguousarray(rng, dtype=np.float32))
-        dist = np.where(prim >= 0, tfar.astype(float), np.inf)
-        prim = prim.astype(np.int64)
+            return RayHits.misses(m, normals)
+        tfar, prim, ng = self._cast_raw(rays.o32, rays.d32, rays.r32)
+        hit = prim >= 0
+        dist = np.full(m, np.inf)
+        dist[hit] = tfar[hit]
         if cull_backfaces:
-            offset = np.zeros(m)
+            # Embree's geometric normal is cross(v1 - v0, v2 - v0): outward for our meshes
+            back = hit & (np.einsum("ij,ij->i", ng, rays.d32) > 0.0)
+            idx = np.flatnonzero(back)
+            offset = np.zeros(len(idx))
             for _ in range(max_passes):
-                hitm = prim >= 0
-                back = np.zeros(m, bool)
-                back[hitm] = np.einsum("ij,ij->i", self._normals[prim[hitm]], d[hitm]) > 0.0
-                idx = np.flatnonzero(back)
                 if idx.size == 0:
                     break
-                # continue the ray just beyond the exit point
-                eps = 1e-4 + 1e-6 * (offset[idx] + dist[idx])
-                start = offset[idx] + dist[idx] + eps
-                remaining = rng[idx] - start
+                start = offset + dist[idx] + 1e-4 + 1e-6 * (offset + dist[idx])
+                remaining = rays.max_range_m[idx] - start
                 ok = remaining > 0
-                new_o = (o[idx] + d[idx] * start[:, None]).astype(np.float32)
-                t2, p2 = self._run(np.ascontiguousarray(new_o), d32[idx], np.maximum(remaining, 0.0).astype(np.float32))
-                p2 = np.where(ok, p2, -1).astype(np.int64)
-                offset[idx] = start
-                dist[idx] = np.where(p2 >= 0, t2.astype(float), np.inf)
+                d_i = rays.directions_n[idx]
+                new_o = (rays.origins_n[idx] + d_i * start[:, None]).astype(np.float32)
+                t2, p2, n2 = self._run(new_o, rays.d32[idx], np.maximum(remaining, 0.0).astype(np.float32))
+                p2 = np.where(ok, p2, -1)
+                h2 = p2 >= 0
+                dist[idx] = np.where(h2, start + t2, np.inf)
                 prim[idx] = p2
-            dist = dist + offset
-            dist[prim < 0] = np.inf
-        hit = prim >= 0
+                again = h2 & (np.einsum("ij,ij->i", n2, rays.d32[idx]) > 0.0)
+                idx, offset = idx[again], start[again]
+            if idx.size:
+                dist[idx] = np.inf
+                prim[idx] = -1
+            hit = prim >= 0
         obj = np.full(m, MISS_INDEX, np.int32)
         obj[hit] = self._object_index[prim[hit]]
-        normal = np.zeros((m, 3))
-        normal[hit] = self._normals[prim[hit]]
+        normal = None
+        if normals:
+            normal = np.zeros((m, 3))
+            normal[hit] = self._normals[prim[hit]]
         return RayHits(dist, obj, normal)
 
     def close(self) -> None:
@@ -192,39 +234,64 @@ class MeshCaster:
             self._pool = None
 
 
-def cast_water(origins_n: np.ndarray, directions_n: np.ndarray, max_range_m: float | np.ndarray) -> RayHits:
+def cast_water(
+    origins_n: np.ndarray | Rays,
+    directions_n: np.ndarray | None = None,
+    max_range_m: float | np.ndarray = np.inf,
+    *,
+    normals: bool = False,
+) -> RayHits:
     """Hits of rays on the water surface, the plane z = 0 seen from above (origin z < 0)."""
-    o = np.asarray(origins_n, dtype=float).reshape(-1, 3)
-    d = _unit(directions_n).reshape(-1, 3)
-    rng = np.broadcast_to(np.asarray(max_range_m, dtype=float), (len(o),))
+    rays = origins_n if isinstance(origins_n, Rays) else Rays.make(origins_n, directions_n, max_range_m)
+    o, d = rays.origins_n, rays.directions_n
     with np.errstate(divide="ignore", invalid="ignore"):
         t = -o[:, 2] / d[:, 2]
-    ok = (o[:, 2] < 0.0) & (d[:, 2] > 0.0) & (t <= rng)
+    ok = (o[:, 2] < 0.0) & (d[:, 2] > 0.0) & (t <= rays.max_range_m)
     dist = np.where(ok, t, np.inf)
     obj = np.where(ok, WATER_INDEX, MISS_INDEX).astype(np.int32)
-    normal = np.zeros((len(o), 3))
-    normal[ok, 2] = -1.0
+    normal = None
+    if normals:
+        normal = np.zeros((len(o), 3))
+        normal[ok, 2] = -1.0
     return RayHits(dist, obj, normal)
 
 
 class SceneCaster:
     """Static world (built once) + moving hulls (rebuilt on `set_dynamic`) + optional water plane.
 
+    Embree's per-ray cost has a floor per scene, so when the static mesh is small (at most
+    `merge_below` triangles) `set_dynamic` builds one merged scene of static and moving triangles
+    (rebuilding a few thousand triangles costs well under a millisecond); larger static worlds keep
+    their own scene and the moving hulls get a second one.
+
     Args:
         static_mesh: the scene's static triangles (`Scene.static_mesh()`).
         threads: worker threads for large batches.
+        merge_below: static triangle count up to which static and dynamic meshes are merged.
     """
 
-    def __init__(self, static_mesh: TriangleMesh, *, threads: int = 1) -> None:
+    def __init__(self, static_mesh: TriangleMesh, *, threads: int = 1, merge_below: int = 20_000) -> None:
+        if threads < 1:
+            raise ValueError(f"threads must be >= 1, got {threads}")
         self.threads = threads
+        self.static_mesh = static_mesh
+        self.merge = len(static_mesh.triangles) <= merge_below
         self.static = MeshCaster(static_mesh, threads=threads)
         self.dynamic: MeshCaster | None = None
+        self._merged: MeshCaster | None = None
 
     def set_dynamic(self, mesh: TriangleMesh | None) -> None:
         """Replace the moving geometry (world NED, current poses); None or empty clears it."""
-        if self.dynamic is not None:
-            self.dynamic.close()
-        self.dynamic = None if mesh is None or len(mesh.triangles) == 0 else MeshCaster(mesh, threads=self.threads)
+        for c in (self.dynamic, self._merged):
+            if c is not None:
+                c.close()
+        self.dynamic = self._merged = None
+        if mesh is None or len(mesh.triangles) == 0:
+            return
+        if self.merge:
+            self._merged = MeshCaster(TriangleMesh.concatenate([self.static_mesh, mesh]), threads=self.threads)
+        else:
+            self.dynamic = MeshCaster(mesh, threads=self.threads)
 
     def cast(
         self,
@@ -234,17 +301,20 @@ class SceneCaster:
         *,
         water: bool = False,
         cull_backfaces: bool = True,
+        normals: bool = False,
     ) -> RayHits:
         """Nearest hit over static, dynamic and (if `water`) the water surface; see `MeshCaster.cast`."""
-        hits = self.static.cast(origins_n, directions_n, max_range_m, cull_backfaces=cull_backfaces)
+        rays = Rays.make(origins_n, directions_n, max_range_m)
+        first = self._merged if self._merged is not None else self.static
+        hits = first.cast_rays(rays, cull_backfaces=cull_backfaces, normals=normals)
         if self.dynamic is not None:
-            hits = hits.nearest(self.dynamic.cast(origins_n, directions_n, max_range_m, cull_backfaces=cull_backfaces))
+            hits = hits.nearest(self.dynamic.cast_rays(rays, cull_backfaces=cull_backfaces, normals=normals))
         if water:
-            hits = hits.nearest(cast_water(origins_n, directions_n, max_range_m))
+            hits = hits.nearest(cast_water(rays, normals=normals))
         return hits
 
     def close(self) -> None:
         """Stop worker threads."""
-        self.static.close()
-        if self.dynamic is not None:
-            self.dynamic.close()
+        for c in (self.static, self.dynamic, self._merged):
+            if c is not None:
+                c.close()
