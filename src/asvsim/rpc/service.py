@@ -500,10 +500,11 @@ class VesselService:
             psi = math.remainder(psi, 2 * math.pi)
             t = self.sim.time_s
             speed_mps = v / 100.0
-            k = len(self._obstacles)
+            prefix = "BuoySpawn_" if kind == "buoy" else "NPCSpawn_"
+            k = sum(1 for o in self._obstacles if o.name.startswith(prefix))
             if kind == "buoy":
                 obj = TrafficObject(
-                    name=f"BuoySpawn_{k}",
+                    name=f"{prefix}{k}",
                     semantic=SemanticClass.BUOY,
                     motion="static",
                     eta0_n=np.array([pos[0], pos[1], psi]),
@@ -516,7 +517,7 @@ class VesselService:
             else:  # it is at pos at time t (t0_s) and runs straight along psi
                 eta0 = np.array([pos[0], pos[1], psi])
                 obj = TrafficObject(
-                    name=f"NPCSpawn_{k}",
+                    name=f"{prefix}{k}",
                     semantic=SemanticClass.VESSEL,
                     motion="straight" if speed_mps else "static",
                     eta0_n=eta0,
