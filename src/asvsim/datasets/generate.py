@@ -17,7 +17,8 @@ Layout of DIR (frame k is named `{k:06d}`):
     instance/k.png                  segmentation ids, uint16 (0 sky, 1 water, object i -> i + 2)
     semantic/k.png                  `SemanticClass` per pixel, uint8
     lidar/k.npz, lidar/k.ply        LiDAR returns (sensor frame) with instance ids / classes
-    radar/k.png                     radar image (when `asvsim.sensors` provides a radar)
+    radar/k.png, radar/k.npz        radar image (uint8, radar at the centre, north up) and its
+                                    detections (position_n, range_m, bearing_rad, area_m2, ...)
     yolo/k.txt                      YOLO boxes: class cx cy w h (normalised)
     labels/k.json                   everything else of the frame; written last (= frame done)
     annotations/coco.json           COCO instances (boxes + RLE masks) of all frames
@@ -502,16 +503,20 @@ class DatasetWorld:
         det = rd.detections[0]
         img = np.round(np.clip(np.asarray(rd.image[0], dtype=np.float64), 0.0, 1.0) * 255.0).astype(np.uint8)
         files[f"radar/{name}.png"] = encode_png(img)
+        files[f"radar/{name}.npz"] = encode_npz(
+            position_n=np.asarray(det.position_n, np.float64),
+            range_m=np.asarray(det.range_m, np.float64),
+            bearing_rad=np.asarray(det.bearing_rad, np.float64),
+            area_m2=np.asarray(det.area_m2, np.float64),
+            max_intensity=np.asarray(det.max_intensity, np.float64),
+        )
         return {
             "mode": rd.mode,
             "range_m": rcfg.range_m,
             "metres_per_pixel": float(rd.metres_per_pixel),
             "display_heading_rad": float(rd.display_heading_rad[0]),
             "p_radar_n": [float(x) for x in rd.p_radar_n[0]],
-            "detections": [
-                {"position_n": [float(v) for v in p], "range_m": float(r), "bearing_rad": float(b), "area_m2": float(a)}
-                for p, r, b, a in zip(det.position_n, det.range_m, det.bearing_rad, det.area_m2, strict=True)
-            ],
+            "detections": int(len(det.range_m)),
         }
 
     def _nav_row(self, ego: np.ndarray, u: float, t: float) -> dict | None:

@@ -5,7 +5,7 @@ renames it over `path`, so a reader (or a resumed run) sees either the old file,
 one, never a half-written file. Temporary names start with `.tmp-` and are removed by
 `remove_temporaries()` when a run resumes.
 
-`encode_png()` is a small PNG encoder (zlib level 6, PNG "Up" filter on every row) whose bytes are a
+`encode_png()` is a small PNG encoder (zlib level 3 by default, PNG "Up" filter on every row) whose bytes are a
 pure function of the pixels (no timestamps, no metadata), so equal images give equal files.
 """
 
@@ -64,7 +64,7 @@ def _chunk(kind: bytes, data: bytes) -> bytes:
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
 
 
-def encode_png(img: np.ndarray, level: int = 6) -> bytes:
+def encode_png(img: np.ndarray, level: int = 3) -> bytes:
     """PNG bytes of an image.
 
     Args:
