@@ -131,3 +131,14 @@ def test_scene_rejects_duplicate_names():
     o = SceneObject(1, "a", SemanticClass.LAND)
     with pytest.raises(ValueError, match="unique"):
         Scene("x", (o, SceneObject(2, "a", SemanticClass.LAND)), np.zeros((0, 2)))
+
+
+def test_water_object_matches_water_mesh():
+    s = _scene()
+    w = s.water_object()
+    assert w.semantic == SemanticClass.WATER and w.instance_id == 0 and w.name == "water"
+    assert all(o.instance_id != 0 for o in s.objects)
+    area = sum(
+        0.5 * abs(np.cross(t[1] - t[0], t[2] - t[0])[2]) for t in s.water_mesh().vertices_n[s.water_mesh().triangles]
+    )
+    assert area == pytest.approx(w.polygon().area)

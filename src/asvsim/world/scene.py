@@ -21,7 +21,8 @@ API summary
     - `scene.depth_at(xy_n) -> (N,)` water depth in metres at world points.
     - `scene.static_mesh() -> TriangleMesh`: every static object extruded to a closed prism
       (top cap, bottom cap, walls), outward normals; cached. Water is not part of it (LiDAR sees no
-      water); `scene.water_mesh()` gives the water surface as a flat mesh at z = 0 (object index -1).
+      water); `scene.water_mesh()` gives the water surface as a flat mesh at z = 0 (object index -1,
+      the object `scene.water_object()`: name "water", class WATER, instance id 0).
     - `scene.geometry_hash() -> str`: sha256 hex of the geometry rounded to millimetres (stable
       across runs, machines and Python versions; object names are not part of it).
     - `scene.object_by_name(name)`, `scene.object_by_id(instance_id)`, `scene.polygon(i)`,
@@ -89,9 +90,7 @@ class TriangleMesh:
     @staticmethod
     def empty() -> TriangleMesh:
         """A mesh with no triangles."""
-        return TriangleMesh(
-            np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int32), np.zeros((0,), dtype=np.int32)
-        )
+        return TriangleMesh(np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int32), np.zeros((0,), dtype=np.int32))
 
     @staticmethod
     def concatenate(meshes: list[TriangleMesh]) -> TriangleMesh:
@@ -133,9 +132,7 @@ class SceneObject:
 
     def polygon(self) -> Polygon:
         """The footprint as a shapely polygon (with holes), world NED (x, y), metres."""
-        return Polygon(
-            np.asarray(self.footprint_n, dtype=float), [np.asarray(h, float) for h in self.holes_n]
-        )
+        return Polygon(np.asarray(self.footprint_n, dtype=float), [np.asarray(h, float) for h in self.holes_n])
 
     def reaches_below(self, z: float) -> bool:
         """True if the object occupies some depth below the NED level `z` (z_bottom > z)."""
@@ -405,12 +402,8 @@ class Scene:
 
         With `max_z = -air_draft` this is where a hull of that air draft fits (bridges with more
         clearance do not block it)."""
-        blocking = [
-            p for o, p in zip(self.objects, self.polygons, strict=True) if o.static and o.reaches_below(max_z)
-        ]
-        return (
-            self.water_polygon().difference(shapely.union_all(blocking)) if blocking else self.water_polygon()
-        )
+        blocking = [p for o, p in zip(self.objects, self.polygons, strict=True) if o.static and o.reaches_below(max_z)]
+        return self.water_polygon().difference(shapely.union_all(blocking)) if blocking else self.water_polygon()
 
     @property
     def bounds_n(self) -> tuple[float, float, float, float]:
@@ -446,6 +439,11 @@ class Scene:
         ]
         return TriangleMesh.concatenate(meshes)
 
+    def water_object(self) -> SceneObject:
+        """The water surface as an object: name "water", class WATER, instance id 0 (the builders
+        number real objects from 1), footprint `water_n`, z = 0; its mesh is `water_mesh()`."""
+        return SceneObject(0, "water", SemanticClass.WATER, self.water_n, 0.0, 0.0, True)
+
     def water_mesh(self) -> TriangleMesh:
         """The water surface (z = 0) as upward-facing triangles, object index -1."""
         poly = self.water_polygon()
@@ -469,9 +467,7 @@ class Scene:
         h = hashlib.sha256(b"asvsim-scene-v1")
         h.update(_q(self.water_n))
         if isinstance(self.depth, Bathymetry):
-            h.update(
-                b"grid" + _q(self.depth.origin_n) + _q(self.depth.cell_m) + _q(self.depth.depth_m.shape, 1)
-            )
+            h.update(b"grid" + _q(self.depth.origin_n) + _q(self.depth.cell_m) + _q(self.depth.depth_m.shape, 1))
             h.update(_q(self.depth.depth_m, 100.0))
         else:
             h.update(b"const" + (b"inf" if math.isinf(self.depth) else _q(self.depth, 100.0)))
