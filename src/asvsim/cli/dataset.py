@@ -10,7 +10,9 @@ Per frame: rgb/, depth/ (uint16 cm), segmentation/ (colour map), instance/ (ids)
 (classes) PNGs, lidar/ (.npz and .ply), yolo/ txt and labels/ JSON; then annotations/coco.json,
 segmentation_colormap_list.csv, nav.csv and manifest.json (seed, scenario, version, sha256 of
 every file). Killed and started again with the same arguments, it resumes; the same seed gives the
-same bytes whatever --workers / --ray. --ray local starts a Ray instance on this machine.
+same bytes whatever --workers / --ray. --ray ADDRESS runs the frames as Ray tasks on that cluster
+(its nodes need asvsim and the EGL runtime installed; they return the files and this process writes
+them, so no shared file system is needed); --ray local starts a Ray instance on this machine.
 """
 
 from __future__ import annotations

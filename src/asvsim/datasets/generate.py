@@ -560,14 +560,26 @@ def _world_for(cfg_json: str) -> DatasetWorld:
 
 
 def make_frames(cfg_json: str, out_dir: str, frames: Sequence[int]) -> list[int]:
-    """Make and write frames (worker entry point, also the Ray task body); returns the frames done."""
+    """Make and write frames (the local worker entry point); returns the frames done."""
     world = _world_for(cfg_json)
     done = []
     for k in frames:
-        for rel, data in world.make_frame(int(k)).items():
-            atomic_write(os.path.join(out_dir, rel), data)
+        write_frame(out_dir, world.make_frame(int(k)))
         done.append(int(k))
     return done
+
+
+def render_frames(cfg_json: str, frames: Sequence[int]) -> list[dict[str, bytes]]:
+    """Make frames and return their files (the Ray task body: the driver writes them, so the
+    cluster's nodes need no shared file system)."""
+    world = _world_for(cfg_json)
+    return [world.make_frame(int(k)) for k in frames]
+
+
+def write_frame(out_dir: str | os.PathLike, files: dict[str, bytes]) -> None:
+    """Write one frame's files atomically, in order (the labels JSON, last, marks it done)."""
+    for rel, data in files.items():
+        atomic_write(os.path.join(out_dir, rel), data)
 
 
 def frame_done(out_dir: str | os.PathLike, k: int) -> bool:
@@ -607,11 +619,14 @@ def _run_ray(
             ray.init(include_dashboard=False, log_to_driver=False)
         else:
             ray.init(address=address, include_dashboard=False, log_to_driver=False)
-    task = ray.remote(make_frames)
-    pending = [task.remote(cfg_json, out, c) for c in _chunks(todo, chunk)]
+    task = ray.remote(render_frames)
+    pending = [task.remote(cfg_json, c) for c in _chunks(todo, chunk)]
     while pending:
         ready, pending = ray.wait(pending, num_returns=1)
-        progress(len(ray.get(ready[0])))
+        frames = ray.get(ready[0])
+        for files in frames:
+            write_frame(out, files)
+        progress(len(frames))
 
 
 def generate_dataset(
