@@ -3,7 +3,8 @@
     asvsim run lake --duration 60 --thrust 0.8 --angle 0.5 --out traj.csv --json
     asvsim run path/to/scenario.toml --seed 3 --mode asvsim --sample 0.5
 
-SCENARIO is a bundled name (lake, port, canal, pcg_port) or a scenario file. `--thrust`/`--angle`
+SCENARIO is a bundled name (lake, port, canal, pcg_port), a scenario file, or a planning example
+(channel-dwa, channel-mppi: see `asvsim.planning.examples`). `--thrust`/`--angle`
 are normalised commands applied to every thruster of every vessel (thrust s, angle a in [0, 1],
 0.5 straight). The CSV has one row per vessel every `--sample` seconds: t_s, vessel, x_n_m, y_n_m,
 psi_rad, u_mps, v_mps, r_radps, collided, object. The summary (text or `--json`) gives final poses,
@@ -21,6 +22,9 @@ import time
 
 from asvsim.sim import Simulator
 
+# Example scenarios run by asvsim.planning (closed-loop local planners in the paper-like channel).
+PLANNING_EXAMPLES = ("channel-dwa", "channel-mppi")
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the `run` subcommand."""
@@ -36,11 +40,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--sample", type=float, default=1.0, help="trajectory sample period, s (default 1)")
     p.add_argument("--out", metavar="FILE.csv", help="write the trajectory CSV here")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    from asvsim.planning.examples import add_arguments as add_planning_arguments
+
+    add_planning_arguments(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario; returns the exit status."""
+    if args.scenario in PLANNING_EXAMPLES:
+        from asvsim.planning.examples import run_example
+
+        return run_example(args)
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise ValueError(f"--duration: must be > 0 s, got {args.duration}")
     if not (math.isfinite(args.sample) and args.sample > 0):

@@ -3,19 +3,21 @@
 ``run_channel(config)`` sails the MilliAmpere from (0, 0) through the 11 waypoints of
 :func:`asvsim.planning.channel.default_channel`, switching to the next waypoint within 10 m:
 
-- **Vessel**: :class:`asvsim.dynamics.VesselDynamics` (RK4, ``dt_s`` steps) driven by the
-  :class:`~asvsim.planning.control.SpeedYawRateController`, which tracks the planner's (v, omega).
-- **Obstacle map**: ``obstacles="radar"`` measures the channel scene with the radar sensor
-  (:class:`asvsim.sensors.radar.Radar`, clutter and noise off, one image per antenna revolution) and
-  thresholds its north-up image into an :class:`~asvsim.planning.ObstacleMap` in the world frame, as the
-  paper builds its obstacle map from the radar image. ``obstacles="geometry"`` uses the bank and
-  moored-vessel outlines within ``radar_range_m`` instead.
+- **Simulator**: :class:`asvsim.sim.Simulator` on the channel scene
+  (:meth:`ChannelScenario.to_scene`) with one vessel ``ego`` (physics step ``dt_s``); it integrates
+  the dynamics, detects collisions (hull footprint against banks and moored vessels; a contact stops
+  the vessel) and updates the attached radar once per antenna revolution.
+- **Low-level control**: :class:`~asvsim.planning.control.SpeedYawRateController` turns the planner's
+  (v, omega) into the normalised thruster commands sent with ``Simulator.set_controls`` every step.
+- **Obstacle map**: ``obstacles="radar"`` thresholds the latest north-up radar image
+  (:class:`asvsim.sensors.radar.Radar`, clutter and noise off) into an
+  :class:`~asvsim.planning.ObstacleMap` in the world frame, as the paper builds its obstacle map from
+  the radar image. ``obstacles="geometry"`` uses the bank and moored-vessel outlines within
+  ``radar_range_m`` instead (rebuilt every second).
 - **Planner**: the vectorised DWA (``planner="dwa"``, linear or model prediction) or MPPI
   (``planner="mppi"``), replanning every ``plan_period_s``; the planning time is measured per call.
-- **Collisions**: the hull footprint (``asvsim.world.scene.hull_footprint``) against the channel scene
-  (``asvsim.world.collision.StaticCollider``); a collision is counted when a contact starts.
+- **Collisions**: counted when a contact reported by the Simulator starts.
 
-This loop steps the dynamics and the radar itself; it does not use ``asvsim.sim.Simulator``.
 Errors are the Lekkas & Fossen cross-track and heading errors to the active leg
 (:mod:`asvsim.planning.metrics`).
 """
@@ -29,7 +31,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from asvsim.dynamics import CALM, VesselDynamics
+from asvsim.dynamics import VesselDynamics
 from asvsim.planning.channel import ChannelScenario, default_channel
 from asvsim.planning.control import SpeedYawRateController
 from asvsim.planning.dwa import DWAConfig, plan
@@ -38,8 +40,6 @@ from asvsim.planning.model_prediction import ModelPredictor
 from asvsim.planning.mppi import MPPIConfig, MPPIPlanner
 from asvsim.planning.obstacle_map import ObstacleMap
 from asvsim.vessels import get_vessel
-from asvsim.world.collision import StaticCollider
-from asvsim.world.scene import hull_footprint
 
 __all__ = ["ChannelRunConfig", "ChannelRun", "run_channel", "radar_obstacle_map"]
 
@@ -176,68 +176,63 @@ def radar_obstacle_map(
     return ObstacleMap(occupied=occupied, origin_n=origin, resolution_m=metres_per_pixel)
 
 
-class _ObstacleSource:
-    """Makes the planner's obstacle map: from the radar sensor or from outline points."""
+def _radar_cfg(cfg: ChannelRunConfig) -> Any:
+    from asvsim.sensors.frames import SensorMount
+    from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
 
-    def __init__(self, cfg: ChannelRunConfig, scenario: ChannelScenario, scene: Any) -> None:
-        self.cfg = cfg
-        self.scene = scene
-        if cfg.obstacles == "radar":
-            from asvsim.sensors.frames import BodyPose, SensorMount
-            from asvsim.sensors.radar import Radar
-            from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
-            from asvsim.sensors.raycast import SceneCaster
+    return RadarCfg(
+        name="radar",
+        range_m=cfg.radar_range_m,
+        min_range_m=3.0,
+        image_size_px=cfg.radar_image_px,
+        clutter=ClutterCfg(sea_clutter=False, receiver_noise=False),
+        mount=SensorMount(p_bs_b=(0.0, 0.0, -cfg.radar_height_m)),
+    )
 
-            self._pose = BodyPose
-            radar_cfg = RadarCfg(
-                range_m=cfg.radar_range_m,
-                min_range_m=3.0,
-                image_size_px=cfg.radar_image_px,
-                clutter=ClutterCfg(sea_clutter=False, receiver_noise=False),
-                mount=SensorMount(p_bs_b=(0.0, 0.0, -cfg.radar_height_m)),
-            )
-            self.radar = Radar(radar_cfg)
-            self.caster = SceneCaster(scene.static_mesh())
-            self.period_s = self.radar.update_period_s
-        else:
-            self.outline = scenario.boundary_points(0.5)
-            self.period_s = 1.0
 
-    def measure(self, eta_n: np.ndarray, t: float) -> tuple[ObstacleMap, np.ndarray | None]:
-        """(obstacle map, radar image or None) at pose ``eta_n``."""
-        cfg = self.cfg
-        if cfg.obstacles == "radar":
-            data = self.radar.measure(self.caster, self._pose.from_eta(eta_n[None]), self.scene.objects, time_s=t)
-            image = data.image[0]
-            om = radar_obstacle_map(image, data.p_radar_n[0], data.metres_per_pixel, cfg.radar_threshold)
-            return om, image
-        r = cfg.radar_range_m
-        near = self.outline[np.hypot(self.outline[:, 0] - eta_n[0], self.outline[:, 1] - eta_n[1]) < r]
-        bounds = (eta_n[0] - r, eta_n[0] + r, eta_n[1] - r, eta_n[1] + r)
-        return ObstacleMap.from_points(near, 0.5, bounds_n=bounds), None
+def _outline_map(outline: np.ndarray, eta_n: np.ndarray, range_m: float) -> ObstacleMap:
+    near = outline[np.hypot(outline[:, 0] - eta_n[0], outline[:, 1] - eta_n[1]) < range_m]
+    bounds = (eta_n[0] - range_m, eta_n[0] + range_m, eta_n[1] - range_m, eta_n[1] + range_m)
+    return ObstacleMap.from_points(near, 0.5, bounds_n=bounds)
 
 
 def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenario | None = None) -> ChannelRun:
-    """Run the channel experiment closed loop; see the module docstring."""
+    """Run the channel experiment closed loop in the :class:`asvsim.sim.Simulator`; see the module doc."""
+    from asvsim.sim import Simulator
+    from asvsim.sim.scenario import VesselSpec
+
     cfg = config if config is not None else ChannelRunConfig()
     sc = scenario if scenario is not None else default_channel()
-    params = get_vessel(cfg.vessel)
-    dyn = VesselDynamics(params, mode=cfg.physics_mode)
+    name = "ego"
+    start = (float(sc.start_n[0]), float(sc.start_n[1]), float(sc.start_heading_rad))
+    sim = Simulator(
+        sc.to_scene(),
+        [VesselSpec(name, cfg.vessel, start)],
+        mode=cfg.physics_mode,
+        physics_dt=cfg.dt_s,
+        seed=cfg.seed,
+    )
+    dyn = VesselDynamics(get_vessel(cfg.vessel), mode=cfg.physics_mode)
     ctrl = SpeedYawRateController(dyn)
-    scene = sc.to_scene()
-    collider = StaticCollider(scene)
-    source = _ObstacleSource(cfg, sc, scene)
+    radar = None
+    outline = None
+    if cfg.obstacles == "radar":
+        from asvsim.sensors.radar import Radar
+
+        radar = Radar(_radar_cfg(cfg))
+        sim.attach_sensor(name, radar)
+    else:
+        outline = sc.boundary_points(0.5)
     rng = np.random.default_rng(cfg.seed)
     predictor = ModelPredictor(dyn) if (cfg.planner == "dwa" and cfg.prediction == "model") else None
     mppi = MPPIPlanner(dyn, cfg.mppi, rng=rng) if cfg.planner == "mppi" else None
 
     path = sc.path_n
     waypoints = path[1:]
-    x = dyn.initial_state(1, eta_n=[sc.start_n[0], sc.start_n[1], sc.start_heading_rad])
     goal_i = 0
-    t = 0.0
     next_plan = 0.0
     next_map = 0.0
+    map_time = -math.inf
     om: ObstacleMap | None = None
     image = None
     command = (0.0, 0.0)
@@ -249,30 +244,38 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
     snapshot: dict[str, Any] = {}
     n_steps = int(math.ceil(cfg.max_time_s / cfg.dt_s))
     for _ in range(n_steps + 1):
-        eta = dyn.eta(x)[0].copy()
-        nu = dyn.nu(x)[0].copy()
+        t = sim.time_s
+        st = sim.vessel_state(name)
+        eta = st.eta_n.copy()
+        nu = st.nu_b.copy()
+        x = dyn.initial_state(1, eta_n=eta, nu_b=nu, thrust=st.thrust, angle=st.angle)
         while goal_i < len(waypoints) and math.hypot(*(waypoints[goal_i] - eta[:2])) < sc.switch_radius_m:
             goal_i += 1
             switches.append(t)
         if goal_i >= len(waypoints):
             break
-        if t >= next_map - 1e-9:
-            om, image = source.measure(eta, t)
-            next_map += source.period_s
+        if radar is not None:
+            data = radar.data
+            if data is not None and data.time_s != map_time:
+                map_time = data.time_s
+                image = data.image[0]
+                om = radar_obstacle_map(image, data.p_radar_n[0], data.metres_per_pixel, cfg.radar_threshold)
+        elif t >= next_map - 1e-9:
+            om = _outline_map(outline, eta, cfg.radar_range_m)
+            next_map += 1.0
         if t >= next_plan - 1e-9:
             goal = waypoints[goal_i]
             t0 = time.perf_counter()
             if mppi is not None:
-                res = mppi.plan(x, goal, om, path[goal_i], path[goal_i + 1] if goal_i + 1 < len(path) else None)
-                command = (res.speed_mps, res.yaw_rate_rad_s)
+                res = mppi.plan(x, goal, om, path[goal_i])
             else:
                 if predictor is not None:
                     predictor.bind(x)
                 res = plan(eta, float(nu[0]), float(nu[2]), goal, om, cfg.dwa, predictor=predictor)
-                command = (res.speed_mps, res.yaw_rate_rad_s)
+            command = (res.speed_mps, res.yaw_rate_rad_s)
             plan_ms.append(1e3 * (time.perf_counter() - t0))
             next_plan += cfg.plan_period_s
-            if not snapshot and goal_i >= len(waypoints) // 2:
+            if not snapshot and goal_i >= len(waypoints) // 2 and om is not None:
                 snapshot = {"time_s": t, "eta_n": eta, "goal_n": goal, "image": image, "map": om, "plan": res}
         rec_t.append(t)
         rec_eta.append(eta)
@@ -280,12 +283,11 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
         rec_active.append(goal_i + 1)
         rec_cmd.append(command)
         thrust, angle = ctrl.command(x, command[0], command[1], cfg.dt_s)
-        x = dyn.step(x, thrust, angle, CALM, dt=cfg.dt_s)
-        t += cfg.dt_s
-        hull = hull_footprint(params.length_m, params.beam_m, dyn.eta(x)[0])
-        contact = collider.check(hull, 1.0, params.draft_m) is not None
+        sim.set_controls(name, thrust[0], angle[0])
+        sim.step(1)
+        contact = sim.collision_info(name, clear=True).has_collided
         if contact and not in_contact:
-            collision_times.append(t)
+            collision_times.append(sim.time_s)
         in_contact = contact
     eta_arr = np.array(rec_eta).reshape(-1, 3)
     active = np.array(rec_active, dtype=np.int64)
