@@ -345,3 +345,26 @@ def test_mariner_state_reports_total_speed():
     u0 = get_vessel("mariner").design_speed_mps
     assert st.nu_b[0] == pytest.approx(u0)
     assert st.velocity_n[:2] == pytest.approx([u0 * math.cos(0.5), u0 * math.sin(0.5)])
+
+
+def test_model_driven_traffic_moves_and_restores():
+    from asvsim.world.traffic import TrafficConfig
+
+    traffic = {"static": 1, "dynamic": 2, "motion": "model", "model_thrust": 0.8, "heading": "along"}
+    sim = Simulator.from_scenario({"world": {"environment": "pcg_port"}, "vessels": [{}], "traffic": traffic}, seed=4)
+    npcs = [o for o in sim.traffic if o.motion == "model"]
+    assert len(npcs) == 2 and npcs[0].length_m == pytest.approx(5.0)  # a MilliAmpere
+    p0 = [o.eta0_n.copy() for o in npcs]
+    sim.step(200)
+    snap = sim.snapshot()
+    sim.step(300)
+    objs = {o.name: o for o in sim.dynamic_objects()}
+    moved = [np.hypot(*(objs[o.name].footprint_n.mean(axis=0) - p[:2])) for o, p in zip(npcs, p0, strict=True)]
+    assert all(m > 3.0 for m in moved)
+    first = [objs[o.name].footprint_n.copy() for o in npcs]
+    sim.restore(snap)
+    sim.step(300)
+    again = {o.name: o.footprint_n for o in sim.dynamic_objects()}
+    assert all(np.array_equal(f, again[o.name]) for f, o in zip(first, npcs, strict=True))
+    with pytest.raises(ValueError, match="model_type"):
+        TrafficConfig(motion="model", model_type="ufo")

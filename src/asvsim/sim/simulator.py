@@ -167,6 +167,7 @@ class SimSnapshot:
     traffic: tuple[TrafficObject, ...]
     rng_state: dict
     sensor_due: dict[tuple[str, str], float]
+    npc: tuple[tuple[str, np.ndarray, np.ndarray, np.ndarray], ...] = ()
 
 
 class Simulator:
@@ -221,6 +222,9 @@ class Simulator:
         self._collider = StaticCollider(scene)
         self._env_cache: dict[str, tuple[dict, Disturbances]] = {}
         self._radius = {n: 0.5 * math.hypot(p.length_m, p.beam_m) for n, p in self._params.items()}
+        self._npc_dyn: dict[str, VesselDynamics] = {}
+        self._npcs: dict[str, list] = {}
+        self._npc_row: dict[str, tuple[str, int]] = {}
         self._reset_broad_phase()
         self._default_dist = disturbances or DisturbanceSpec()
         self._traffic_cfg = traffic
@@ -330,7 +334,50 @@ class Simulator:
             raise ValueError(f"set_traffic: names must be unique and not vessel names, got {names}")
         if not all(isinstance(o, TrafficObject) for o in objs):
             raise ValueError("set_traffic: objects must be TrafficObject values")
+        for o in objs:
+            if o.motion == "model":
+                self._npc_dynamics(o.model_type)  # raises for an unknown type before any change
         self._traffic = objs
+        self._build_npcs()
+
+    def _npc_dynamics(self, vtype: str) -> VesselDynamics:
+        dyn = self._npc_dyn.get(vtype)
+        if dyn is None:
+            try:
+                params = get_vessel(vtype)
+            except KeyError as exc:
+                raise ValueError(f"traffic model_type: {exc}") from None
+            dyn = self._npc_dyn[vtype] = VesselDynamics(params, mode=self.mode)
+        return dyn
+
+    def _build_npcs(self) -> None:
+        """(Re)build the model-driven traffic groups; existing NPCs keep their state."""
+        old = {name: (g[0], row) for g in self._npcs.values() for row, name in enumerate(g[3])}
+        groups: dict[str, list] = {}
+        for o in self._traffic:
+            if o.motion != "model":
+                continue
+            dyn = self._npc_dynamics(o.model_type)
+            if o.name in old and old[o.name][0] is not None and old[o.name][0].shape[1] == dyn.state_size:
+                x = old[o.name][0][old[o.name][1]].copy()
+            else:
+                x = dyn.initial_state(1, eta_n=o.eta0_n, nu_b=[o.speed_mps, 0.0, 0.0])[0]
+            groups.setdefault(o.model_type, []).append((o.name, x, o.model_thrust))
+        self._npcs = {}
+        for vtype, items in groups.items():
+            dyn = self._npc_dynamics(vtype)
+            K = dyn.n_thrusters
+            x = np.array([it[1] for it in items])
+            thrust = np.array([[it[2]] * K for it in items], dtype=float)
+            self._npcs[vtype] = [x, thrust, np.full_like(thrust, 0.5), [it[0] for it in items]]
+        self._npc_row = {name: (vtype, row) for vtype, g in self._npcs.items() for row, name in enumerate(g[3])}
+
+    def _traffic_pose(self, o: TrafficObject, t: float) -> np.ndarray:
+        """Current pose of a traffic object (model-driven ones from their integrated state)."""
+        if o.motion == "model":
+            vtype, row = self._npc_row[o.name]
+            return self._npcs[vtype][0][row, 0:3].copy()
+        return o.pose_at(t)
 
     def add_traffic(self, obj: TrafficObject) -> None:
         """Add one traffic object (see `set_traffic`)."""
@@ -494,6 +541,14 @@ class Simulator:
             depth=depth,
         )
 
+    def _npc_env(self, dyn: VesselDynamics, x: np.ndarray) -> Disturbances:
+        d = self._default_dist
+        depth = np.maximum(self.scene.depth_at(x[:, 0:2]), dyn.params.draft_m / MAX_DRAFT_DEPTH_RATIO)
+        return Disturbances(
+            current_speed=d.current_speed_mps, current_dir=d.current_dir_rad, wind_speed=d.wind_speed_mps,
+            wind_dir=d.wind_dir_rad, wind_force=d.wind_force_n, wind_force_dir=d.wind_force_dir_rad, depth=depth,
+        )  # fmt: skip
+
     def step(self, n: int = 1) -> None:
         """Advance `n` physics steps; collisions each step, sensors when due."""
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
@@ -504,6 +559,9 @@ class Simulator:
             for g in self._groups.values():
                 before[g.type] = g.x
                 g.x = g.dyn.step(g.x, g.thrust, g.angle, self._env(g), self.physics_dt, t)
+            for vtype, (x, thrust, angle, _names) in self._npcs.items():
+                dyn = self._npc_dyn[vtype]
+                self._npcs[vtype][0] = dyn.step(x, thrust, angle, self._npc_env(dyn, x), self.physics_dt, t)
             self._k += 1
             self._detect_collisions(before)
             self._update_sensors()
@@ -528,7 +586,7 @@ class Simulator:
             return hulls[name]
 
         radius = self._radius
-        traffic_now = [(o, o.pose_at(t)) for o in self._traffic]
+        traffic_now = [(o, self._traffic_pose(o, t)) for o in self._traffic]
         ids = None
         deep = not isinstance(self.scene.depth, Bathymetry)
         for n in self._order:
@@ -556,8 +614,8 @@ class Simulator:
                     continue
                 ids = ids or self._dynamic_ids()
                 hull_poly = hull_poly or Polygon(hull(n))
-                contact = footprint_contact(hull(n), Polygon(o.footprint_at(t)), o.name, ids[o.name], o.semantic,
-                                            hull_poly)  # fmt: skip
+                other = Polygon(o.footprint_at_pose(eta_o))
+                contact = footprint_contact(hull(n), other, o.name, ids[o.name], o.semantic, hull_poly)
             for m in self._order:
                 if contact is not None:
                     break
@@ -606,7 +664,8 @@ class Simulator:
             out.append(SceneObject(ids[n], n, SemanticClass.VESSEL, self._hull(n, g.x[i, 0:3]), -self._air[n],
                                    p.draft_m, static=False))  # fmt: skip
         for o in self._traffic:
-            out.append(SceneObject(ids[o.name], o.name, o.semantic, o.footprint_at(t), -o.height_m, o.draft_m,
+            fp = o.footprint_at_pose(self._traffic_pose(o, t))
+            out.append(SceneObject(ids[o.name], o.name, o.semantic, fp, -o.height_m, o.draft_m,
                                    static=False))  # fmt: skip
         return tuple(out)
 
@@ -632,7 +691,8 @@ class Simulator:
             if o.is_buoy:
                 meshes.append(extrude(o.footprint_at(t), -o.height_m, o.draft_m, base + k))
             else:
-                meshes.append(hull_mesh(o.length_m, o.beam_m, o.height_m, o.pose_at(t), o.draft_m, base + k))
+                eta_o = self._traffic_pose(o, t)
+                meshes.append(hull_mesh(o.length_m, o.beam_m, o.height_m, eta_o, o.draft_m, base + k))
         return TriangleMesh.concatenate(meshes)
 
     # ------------------------------------------------------------------ reset / snapshot
@@ -656,9 +716,11 @@ class Simulator:
         self._dist = {n: self._default_dist for n in self._order}
         self._collisions = {n: CollisionInfo() for n in self._order}
         self._traffic: tuple[TrafficObject, ...] = ()
+        self._npcs = {}
         if self._traffic_cfg is not None and self._traffic_path is not None:
             keep = [self._hull(n, self._where[n][0].x[self._where[n][1], 0:3]) for n in self._order]
             self._traffic = tuple(spawn_traffic(self.scene, self._traffic_path, self._traffic_cfg, self._rng, keep))
+        self._build_npcs()
         for key in self._sensor_due:
             self._sensor_due[key] = 0.0
         for vessel in self._order:
@@ -684,6 +746,7 @@ class Simulator:
             tuple((g.x.copy(), g.thrust.copy(), g.angle.copy()) for g in self._groups.values()),
             dict(self._dist), dict(self._collisions), self._traffic,
             copy.deepcopy(self._rng.bit_generator.state), dict(self._sensor_due),
+            tuple((vt, g[0].copy(), g[1].copy(), g[2].copy()) for vt, g in self._npcs.items()),
         )  # fmt: skip
 
     def restore(self, snap: SimSnapshot) -> None:
@@ -700,5 +763,9 @@ class Simulator:
         self._dist = dict(snap.disturbances)
         self._collisions = dict(snap.collisions)
         self._traffic = snap.traffic
+        self._npcs = {}
+        self._build_npcs()
+        for vt, x, th, an in snap.npc:
+            self._npcs[vt][0], self._npcs[vt][1], self._npcs[vt][2] = x.copy(), th.copy(), an.copy()
         self._rng.bit_generator.state = copy.deepcopy(snap.rng_state)
         self._sensor_due.update(snap.sensor_due)

@@ -7,6 +7,10 @@ others, from the ego hull(s) and from land. Moving vessels go at constant speed 
 course (`motion="straight"`: random heading, or `heading="along"` the path) or follow a waypoint
 path (`motion="waypoints"`, the path itself from the spawn point on, back and forth). Their pose
 is a pure function of time (`TrafficObject.pose_at(t)`), so a run replays and restores exactly.
+With `motion="model"` a moving vessel is a vessel model instead (`model_type` from the vessel
+registry, its own length, beam and draft) under constant commands (`model_thrust` on every
+thruster, angles straight), starting at the drawn speed and heading; the `Simulator` integrates it
+with the ego vessels (its `pose_at` is then only the start pose).
 
 API
 ---
@@ -28,7 +32,7 @@ from shapely.geometry import LineString, Point, Polygon
 
 from asvsim.world.scene import Scene, SemanticClass, hull_footprint
 
-Motion = Literal["static", "straight", "waypoints"]
+Motion = Literal["static", "straight", "waypoints", "model"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -40,7 +44,10 @@ class TrafficConfig:
         dynamic: number of moving vessels (>= 0).
         speed_mps: (min, max) speed of moving vessels, m/s.
         heading: "random" (uniform in (-pi, pi]) or "along" the path direction at the spawn point.
-        motion: "straight" (constant course) or "waypoints" (follow the path back and forth).
+        motion: "straight" (constant course), "waypoints" (follow the path back and forth) or
+            "model" (a vessel model under constant commands, integrated by the Simulator).
+        model_type: vessel registry name for motion "model".
+        model_thrust: normalised thrust command of every thruster for motion "model", [0, 1].
         buoy_radius_m: buoy radius, m.
         buoy_height_m: buoy height above water, m.
         vessel_length_m: (min, max) length of moving vessels, m; the beam is length / 3.
@@ -56,7 +63,9 @@ class TrafficConfig:
     dynamic: int = 2
     speed_mps: tuple[float, float] = (0.5, 2.0)
     heading: Literal["random", "along"] = "random"
-    motion: Literal["straight", "waypoints"] = "straight"
+    motion: Literal["straight", "waypoints", "model"] = "straight"
+    model_type: str = "milliampere"
+    model_thrust: float = 0.5
     buoy_radius_m: float = 0.75
     buoy_height_m: float = 1.5
     vessel_length_m: tuple[float, float] = (5.0, 12.0)
@@ -89,8 +98,17 @@ class TrafficConfig:
                 raise ValueError(f"traffic {name}: must be >= 0, got {v!r}")
         if self.heading not in ("random", "along"):
             raise ValueError(f"traffic heading: must be 'random' or 'along', got {self.heading!r}")
-        if self.motion not in ("straight", "waypoints"):
-            raise ValueError(f"traffic motion: must be 'straight' or 'waypoints', got {self.motion!r}")
+        if self.motion not in ("straight", "waypoints", "model"):
+            raise ValueError(f"traffic motion: must be 'straight', 'waypoints' or 'model', got {self.motion!r}")
+        if not (isinstance(self.model_thrust, (int, float)) and 0.0 <= self.model_thrust <= 1.0):
+            raise ValueError(f"traffic model_thrust: must be in [0, 1], got {self.model_thrust!r}")
+        if self.motion == "model":
+            from asvsim.vessels import list_vessels
+
+            if self.model_type not in list_vessels():
+                raise ValueError(
+                    f"traffic model_type: must be one of {', '.join(list_vessels())}, got {self.model_type!r}"
+                )
 
 
 def _circle(radius: float, n: int = 12) -> np.ndarray:
@@ -111,6 +129,8 @@ class TrafficObject:
         length_m, beam_m: size (a buoy: its diameter twice), m.
         height_m: height above water, m; draft_m: depth below it, m.
         waypoints_n: (W, 2) path for motion "waypoints" (starts at eta0), world NED.
+        model_type: vessel registry name for motion "model" ("" otherwise).
+        model_thrust: its constant normalised thrust command.
         t0_s: time at which the object is at eta0 (objects added during a run), s.
     """
 
@@ -125,6 +145,8 @@ class TrafficObject:
     draft_m: float
     waypoints_n: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     t0_s: float = 0.0
+    model_type: str = ""
+    model_thrust: float = 0.0
 
     @property
     def is_buoy(self) -> bool:
@@ -132,8 +154,8 @@ class TrafficObject:
         return self.semantic == SemanticClass.BUOY
 
     def pose_at(self, t: float) -> np.ndarray:
-        """(x_n, y_n, psi) at time t (s)."""
-        if self.motion == "static" or self.speed_mps == 0.0:
+        """(x_n, y_n, psi) at time t (s); motion "model": the start pose (the Simulator has the rest)."""
+        if self.motion in ("static", "model") or self.speed_mps == 0.0:
             return self.eta0_n.copy()
         t = t - self.t0_s
         if self.motion == "straight":
@@ -158,7 +180,10 @@ class TrafficObject:
 
     def footprint_at(self, t: float) -> np.ndarray:
         """(P, 2) footprint at time t, world NED."""
-        eta = self.pose_at(t)
+        return self.footprint_at_pose(self.pose_at(t))
+
+    def footprint_at_pose(self, eta: np.ndarray) -> np.ndarray:
+        """(P, 2) footprint at pose eta (x_n, y_n, psi), world NED."""
         if self.is_buoy:
             return eta[:2] + _circle(0.5 * self.length_m)
         return hull_footprint(self.length_m, self.beam_m, eta)
@@ -207,6 +232,12 @@ def spawn_traffic(
             else:
                 length = rng.uniform(*cfg.vessel_length_m)
                 speed = rng.uniform(*cfg.speed_mps)
+                beam, draft = length / 3.0, 0.1 * length
+                if cfg.motion == "model":
+                    from asvsim.vessels import get_vessel
+
+                    vp = get_vessel(cfg.model_type)
+                    length, beam, draft = vp.length_m, vp.beam_m, vp.draft_m
                 psi = rng.uniform(-math.pi, math.pi) if cfg.heading == "random" else along
                 wp = np.zeros((0, 2))
                 motion: Motion = cfg.motion
@@ -217,9 +248,9 @@ def spawn_traffic(
                 obj = TrafficObject(
                     name=f"traffic_vessel_{k - cfg.static}", semantic=SemanticClass.VESSEL, motion=motion,
                     eta0_n=np.array([c[0], c[1], math.remainder(psi, 2 * math.pi)]), speed_mps=speed,
-                    length_m=length, beam_m=length / 3.0, height_m=cfg.vessel_height_m,
-                    draft_m=0.1 * length,
-                    waypoints_n=wp,
+                    length_m=length, beam_m=beam, height_m=cfg.vessel_height_m, draft_m=draft, waypoints_n=wp,
+                    model_type=cfg.model_type if motion == "model" else "",
+                    model_thrust=cfg.model_thrust if motion == "model" else 0.0,
                 )  # fmt: skip
             poly = Polygon(obj.footprint_at(0.0))
             if not free.contains(poly) or any(poly.intersects(q) for q in taken):
