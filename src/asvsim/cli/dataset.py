@@ -3,7 +3,7 @@
     asvsim dataset --scenario S --frames N --out DIR [--seed K] [--workers W] [--ray ADDRESS]
                    [--camera NAME] [--width W] [--height H] [--fov DEG] [--poses random|path]
                    [--vessel TYPE] [--traffic N] [--buoys N] [--time-of-day H] [--visibility M]
-                   [--box-classes vessel,buoy] [--no-lidar] [--no-radar] [--quiet]
+                   [--box-classes vessel,buoy] [--randomize-light] [--no-lidar] [--no-radar] [--quiet]
 
 Scenario: a bundled name (lake, port, canal, pcg_port), a scenario file, or pcg:SEED[:SEGMENTS].
 Per frame: rgb/, depth/ (uint16 cm), segmentation/ (colour map), instance/ (ids), semantic/
@@ -59,6 +59,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--time-of-day", type=float, default=11.0, help="local solar time, h (default 11)")
     p.add_argument("--visibility", type=float, default=8000.0, help="fog visibility, m (default 8000)")
     p.add_argument("--box-classes", default="vessel,buoy", help="classes that get boxes (default vessel,buoy)")
+    p.add_argument("--randomize-light", action="store_true",
+                   help="random time of day (06:30-17:30) and visibility (300 m-20 km) per frame")
     p.add_argument("--no-lidar", action="store_true", help="do not write LiDAR scans")
     p.add_argument("--no-radar", action="store_true", help="do not write radar images")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -84,6 +86,7 @@ def run(args: argparse.Namespace) -> int:
         buoys=args.buoys,
         time_of_day_h=args.time_of_day,
         visibility_m=args.visibility,
+        randomize_light=args.randomize_light,
         lidar=not args.no_lidar,
         radar=not args.no_radar,
         box_classes=tuple(c.strip() for c in args.box_classes.split(",") if c.strip()),

@@ -102,6 +102,8 @@ class DatasetConfig:
         lidar: also write LiDAR scans (when `asvsim.sensors.lidar` is available) [--no-lidar].
         radar: also write radar images (when `asvsim.sensors` provides a radar) [--no-radar].
         box_classes: semantic classes that get 2-D/3-D boxes, COCO and YOLO labels [--box-classes].
+        randomize_light: draw each frame's time of day (uniform 06:30-17:30) and visibility
+            (log-uniform 300 m - 20 km) instead of the fixed ones [--randomize-light].
     """
 
     scenario: str
@@ -122,6 +124,7 @@ class DatasetConfig:
     lidar: bool = True
     radar: bool = True
     box_classes: tuple[str, ...] = ("vessel", "buoy")
+    randomize_light: bool = False
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "box_classes", tuple(self.box_classes))
@@ -373,8 +376,15 @@ class DatasetWorld:
         t = k * cfg.frame_dt_s
         ego = self.ego_pose(k, rng)
         traffic = self.traffic(ego, rng)
+        light, tod, vis = self.lighting, cfg.time_of_day_h, cfg.visibility_m
+        if cfg.randomize_light:
+            tod = float(rng.uniform(6.5, 17.5))
+            vis = float(math.exp(rng.uniform(math.log(300.0), math.log(20000.0))))
+            light = Lighting.at(tod, vis)
         dyn = self.dynamic_mesh(ego, traffic)
-        data = self.rig.capture(self.camera.name, ego, time_s=t, dynamic_mesh=dyn, image_types=(0, 1, 5))
+        data = self.rig.capture(
+            self.camera.name, ego, time_s=t, dynamic_mesh=dyn, image_types=(0, 1, 5), lighting=light
+        )
         name = f"{k:06d}"
         ids = data.ids
         depth = data.depth_planar
@@ -446,6 +456,7 @@ class DatasetWorld:
                 "position_n": [float(x) for x in data.view.position_n],
                 "orientation_wxyz": [float(x) for x in data.orientation_wxyz],
             },
+            "light": {"time_of_day_h": tod, "visibility_m": vis},
             "ego": {"name": cfg.vessel, "eta_n": [float(x) for x in ego], "nu_b": [u, 0.0, 0.0]},
             "traffic": [None if tr is None else asdict(tr) for tr in traffic],
             "boxes": boxes,
