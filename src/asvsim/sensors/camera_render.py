@@ -180,7 +180,7 @@ void main() {
         float zn = (f_ + n_) / (f_ - n_) - 2.0 * f_ * n_ / ((f_ - n_) * max(t, n_));
         gl_FragDepth = clamp(0.5 * zn + 0.5, 0.0, 1.0);
     } else {
-        o_color = vec4(tonemap(sky_color(d)), 1.0);
+        o_color = vec4(tonemap(fogged(sky_color(d), 300.0)), 1.0);  // haze: the sky greys in fog
         o_id = u_sky_id;
         o_depth = 1.0 / 0.0;
         o_normal = vec4(0.0);
