@@ -23,7 +23,7 @@ from asvsim.world.environments import load_world
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh
 
 
-def _median_ms(fn: Callable[[], object], repeat: int, warmup: int = 1) -> float:
+def _times_ms(fn: Callable[[], object], repeat: int, warmup: int = 1) -> np.ndarray:
     for _ in range(warmup):
         fn()
     times = []
@@ -31,7 +31,11 @@ def _median_ms(fn: Callable[[], object], repeat: int, warmup: int = 1) -> float:
         t0 = time.perf_counter()
         fn()
         times.append(time.perf_counter() - t0)
-    return float(np.median(times) * 1e3)
+    return np.asarray(times) * 1e3
+
+
+def _median_ms(fn: Callable[[], object], repeat: int, warmup: int = 1) -> float:
+    return float(np.median(_times_ms(fn, repeat, warmup)))
 
 
 def _hulls(n: int, rng: np.random.Generator, base: int) -> TriangleMesh:
@@ -60,14 +64,16 @@ def run_benchmark(quick: bool = False) -> dict:
     o, d, _, _ = big.rays_n(pose)
     o, d = o.reshape(-1, 3), d.reshape(-1, 3)
     n_rays = len(o)
-    ms = _median_ms(lambda: caster.cast(o, d, 1000.0), max(2, rep // 3))
-    out["lidar_rays_per_s"] = round(n_rays / (ms / 1e3))
+    t = _times_ms(lambda: caster.cast(o, d, 1000.0), max(3, rep // 2))
+    out["lidar_rays_per_s"] = round(n_rays / (float(np.median(t)) / 1e3))
+    out["lidar_rays_per_s_best"] = round(n_rays / (float(t.min()) / 1e3))
     threads = os.cpu_count() or 1
     if threads > 1:
         mt = SceneCaster(static, threads=threads)
         mt.set_dynamic(hulls)
-        ms_mt = _median_ms(lambda: mt.cast(o, d, 1000.0), max(2, rep // 3))
-        out[f"lidar_rays_per_s_{threads}_threads"] = round(n_rays / (ms_mt / 1e3))
+        t = _times_ms(lambda: mt.cast(o, d, 1000.0), max(3, rep // 2))
+        out[f"lidar_rays_per_s_{threads}_threads"] = round(n_rays / (float(np.median(t)) / 1e3))
+        out[f"lidar_rays_per_s_{threads}_threads_best"] = round(n_rays / (float(t.min()) / 1e3))
         mt.close()
     out["lidar_hit_fraction"] = round(float(caster.cast(o, d, 1000.0).hit.mean()), 3)
 

@@ -114,9 +114,11 @@ class RadarRenderer:
                 self._add_clutter(power, raw, rng, antenna_height_m, display_heading_rad, cl)
             if cl.receiver_noise:
                 power += rng.standard_exponential(power.shape, dtype=np.float32)
-            with np.errstate(divide="ignore"):
-                disp = (10.0 * np.log10(power) - cfg.display_threshold_db) / cfg.dynamic_range_db
-            ppi = np.maximum(targets, np.clip(disp, 0.0, 1.0).astype(np.float32))
+            # log display only where the echo exceeds the threshold (elsewhere it shows as 0)
+            above = np.flatnonzero(power > np.float32(10.0 ** (cfg.display_threshold_db / 10.0)))
+            disp = np.zeros(power.size, np.float32)
+            disp[above] = (10.0 * np.log10(power.ravel()[above]) - cfg.display_threshold_db) / cfg.dynamic_range_db
+            ppi = np.maximum(targets, np.minimum(disp, 1.0).reshape(power.shape))
         else:
             ppi = targets
         return ppi, polar_to_cartesian(ppi, self.lookup), power

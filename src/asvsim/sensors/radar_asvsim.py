@@ -75,8 +75,11 @@ def simulate_psf(points_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
             inside = (e1 / b[sl, None, None]) ** 2 + (e2 / a[sl, None, None]) ** 2 <= 1.0
             inside &= (rows >= 0) & (rows < GRID) & (cols >= 0) & (cols < GRID)
             psf[np.broadcast_to(rows, inside.shape)[inside], np.broadcast_to(cols, inside.shape)[inside]] = 1.0
-        for cx, cy in pix:
-            _fill_disc(dots, int(cx), int(cy), 1.0, 1.0)
+        # radius-1 filled dots: the centre and its 4-neighbours, all points at once
+        cross = np.array([[0, 0], [1, 0], [-1, 0], [0, 1], [0, -1]])
+        q = (pix[:, None, :] + cross[None]).reshape(-1, 2)
+        ok = (q[:, 0] >= 0) & (q[:, 0] < GRID) & (q[:, 1] >= 0) & (q[:, 1] < GRID)
+        dots[q[ok, 1], q[ok, 0]] = 1.0
     out = []
     for img in (psf, dots):
         rgb = np.repeat(img[:, :, None], 3, axis=2) * 255.0
