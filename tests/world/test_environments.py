@@ -134,3 +134,22 @@ def test_world_environment_reference(tmp_path):
         load_world(loop)
     with pytest.raises(ValueError, match="whole world"):
         build_world({"environment": "lake", "depth_m": 3})
+
+
+def test_check_batch_matches_single_checks():
+    from asvsim.world.pcg import generate_port
+
+    for scene in (load_world("canal"), generate_port(segments=6, seed=3).scene):
+        col = StaticCollider(scene)
+        rng = np.random.default_rng(1)
+        x0, y0, x1, y1 = scene.water_polygon().bounds
+        eta = np.c_[rng.uniform(x0, x1, 400), rng.uniform(y0 - 5, y1 + 5, 400), rng.uniform(-3, 3, 400)]
+        fps = hull_footprint(5.0, 2.8, eta)
+        hit, obj, grounded = col.check_batch(fps, 3.5, 1.2)
+        for k in range(len(eta)):
+            single = col.check(fps[k], 3.5, 1.2)
+            ground = grounding_contact(scene, fps[k], eta[k, :2], 1.2)
+            assert (single is not None) == (obj[k] >= 0)
+            assert (ground is not None) == grounded[k]
+            assert hit[k] == (single is not None or ground is not None)
+        assert hit.any() and (~hit).any()

@@ -12,6 +12,7 @@ API
     hit = checker.check(footprint_n, air_draft_m, draft_m)   # Contact | None
     hit = footprint_contact(footprint_n, polygon, name, instance_id, semantic)  # vs one shape
     ground = grounding_contact(scene, footprint_n, centre_n, draft_m)
+    hit, obj, grounded = checker.check_batch(footprints_n, air_draft_m, draft_m)   # N hulls at once
 
 `Contact` carries the object's name, instance id and semantic class, the impact point (centroid of
 the overlap), the contact normal (unit, world NED, pointing from the obstacle towards the hull, z
@@ -105,6 +106,43 @@ class StaticCollider:
         pt = Point(float(xy_n[0]), float(xy_n[1]))
         _, dist = strtree.query_nearest(pt, return_distance=True, all_matches=False)
         return float(dist[0])
+
+    def check_batch(
+        self, footprints_n: np.ndarray, air_draft_m: np.ndarray | float, draft_m: np.ndarray | float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Vectorised contact test of N hulls (N, P, 2) against the static world and the bottom.
+
+        Returns (hit (N,) bool: a static object or the bottom, object (N,) int: index into
+        `scene.objects` of the first object hit or -1, grounded (N,) bool: depth under an outline
+        point or the outline's mean < draft). For a batch of vessels (e.g. a vector environment) without contact details.
+        """
+        fps = np.asarray(footprints_n, dtype=float)
+        n = fps.shape[0]
+        air = np.broadcast_to(np.asarray(air_draft_m, dtype=float), (n,))
+        draft = np.broadcast_to(np.asarray(draft_m, dtype=float), (n,))
+        obj = np.full(n, -1, dtype=np.int64)
+        if self._polys and n:
+            polys = shapely.polygons(fps)
+            iv, io = self._tree.query(polys, predicate="intersects")
+            if len(iv):
+                z_top = np.array([self.scene.objects[i].z_top for i in self._idx])[io]
+                z_bot = np.array([self.scene.objects[i].z_bottom for i in self._idx])[io]
+                ok = (z_top < draft[iv]) & (-air[iv] < z_bot)
+                iv, io = iv[ok], io[ok]
+                if len(iv):
+                    objs = np.array(self._polys, dtype=object)
+                    area = shapely.area(shapely.intersection(polys[iv], objs[io]))
+                    pos = area > 1e-9
+                    iv, io = iv[pos], io[pos]
+                    # first hit per vessel (lowest object index)
+                    order = np.lexsort((io, iv))
+                    iv, io = iv[order], io[order]
+                    first = np.r_[True, iv[1:] != iv[:-1]] if len(iv) else np.zeros(0, bool)
+                    obj[iv[first]] = np.asarray(self._idx)[io[first]]
+        pts = np.concatenate([fps, fps.mean(axis=1, keepdims=True)], axis=1)  # outline + centre
+        depth = self.scene.depth_at(pts.reshape(-1, 2)).reshape(n, -1).min(axis=1)
+        grounded = depth < draft
+        return (obj >= 0) | grounded, obj, grounded
 
     def check(self, footprint_n: np.ndarray, air_draft_m: float, draft_m: float) -> Contact | None:
         """The deepest contact of the hull with a static object whose z-range it overlaps, or None."""
