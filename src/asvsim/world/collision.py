@@ -114,7 +114,8 @@ class StaticCollider:
 
         Returns (hit (N,) bool: a static object or the bottom, object (N,) int: index into
         `scene.objects` of the first object hit or -1, grounded (N,) bool: depth under an outline
-        point or the outline's mean < draft). For a batch of vessels (e.g. a vector environment) without contact details.
+        point or the outline's mean < draft). For a batch of vessels (e.g. a vector environment)
+        without contact details.
         """
         fps = np.asarray(footprints_n, dtype=float)
         n = fps.shape[0]
