@@ -12,7 +12,8 @@ Every sensor has `name`, `update_period_s`, `reset()`, `update(sim, vessel_name,
 `asvsim.sim.Sensor` protocol), a simulator-free `measure(...)` and `data` (the last output).
 Pure parts: `lidar_pattern.scan_pattern(cfg)`, `radar_psf` (PSF renderers), `radar_clutter`
 (GIT sigma0, K-distribution), `radar_asvsim.simulate_psf` (the original image), `raycast`
-(Embree casters), `frames` (mounts, poses, quaternions). Frames: world NED, body x forward
+(Embree casters), `frames` (mounts, poses, quaternions), `factory` (sensors from AirSim settings
+blocks and scenario tables). Frames: world NED, body x forward
 y starboard z down; SI units inside, AirSim units only in the `from_airsim_settings` builders.
 """
 
@@ -25,6 +26,7 @@ from asvsim.sensors.camera import (
     default_vessel_cameras,
     segmentation_colormap,
 )
+from asvsim.sensors.factory import sensor_from_airsim, sensor_from_table
 from asvsim.sensors.frames import BodyPose, SensorMount
 from asvsim.sensors.gnss import Gnss
 from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
@@ -47,6 +49,7 @@ __all__ = [
     "AirSimLidarData", "BodyPose", "CasterCache", "ClutterCfg", "GeoOrigin", "Gnss", "GnssCfg", "GnssData",
     "GnssFixType", "Imu", "ImuCfg", "ImuData", "Lidar", "LidarCfg", "LidarData", "MeshCaster", "Radar",
     "RadarCfg", "RadarData", "RadarDetections", "RayHits", "SceneCaster", "SensorMount", "scan_pattern",
+    "sensor_from_airsim", "sensor_from_table",
 ]  # fmt: skip
 __all__ += [
     "CameraConfig", "CameraData", "CameraRig", "CameraSensor", "ImageType", "default_vessel_cameras",

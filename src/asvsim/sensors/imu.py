@@ -68,8 +68,11 @@ class Imu(SensorBase[ImuData]):
     def update(self, sim: Any, vessel_name: str, t: float) -> None:
         """One output for vessel `vessel_name` of simulator `sim` at time t (s)."""
         st = sim.vessel_state(vessel_name)
-        omega, omega_dot, a = kinematics_3dof(np.asarray(st.nu_b, float), np.asarray(st.nu_dot_b, float))
-        self.measure(time_s=t, pose=body_pose(sim, vessel_name), omega_b=omega, a_b=a, omega_dot_b=omega_dot)
+        pose = body_pose(sim, vessel_name)
+        omega = np.array([[0.0, 0.0, float(st.nu_b[2])]])
+        omega_dot = np.array([[0.0, 0.0, float(st.nu_dot_b[2])]])
+        a_b = np.einsum("nji,j->ni", pose.R_nb, np.asarray(st.acceleration_n, float))  # world -> body
+        self.measure(time_s=t, pose=pose, omega_b=omega, a_b=a_b, omega_dot_b=omega_dot)
 
     def measure(
         self,
