@@ -5,7 +5,8 @@
     pcg_mesh_ms_20_segments              median time to triangulate its static mesh, ms
     sim_steps_per_s_1_vessel_6_traffic   physics steps/s (RK4, dt 0.01 s) of one MilliAmpere in the
                                          pcg_port scenario with 4 buoys + 2 moving vessels, collisions on
-    collision_checks_per_s               hull-vs-world checks/s (static STRtree + grounding)
+    collision_checks_per_s               hull-vs-world checks/s (static STRtree + grounding), one by one
+    collision_checks_per_s_batch_4096    the same with `StaticCollider.check_batch` on 4,096 hulls
 """
 
 from __future__ import annotations
@@ -59,9 +60,15 @@ def run_benchmark() -> dict:
         if col.check(fp, 2.0, 0.5) is None:
             grounding_contact(port.scene, fp, e[:2], 0.5)
     checks_per_s = len(etas) / (time.perf_counter() - t0)
+    k = rng.integers(0, port.segments, 4096)
+    f = rng.uniform(0, 1, 4096)
+    pts = port.centre_n[k] + f[:, None] * (port.centre_n[k + 1] - port.centre_n[k])
+    many = hull_footprint(5.0, 2.8, np.c_[pts, rng.uniform(-np.pi, np.pi, 4096)])
+    batch_ms = _median_ms(lambda: col.check_batch(many, 2.0, 0.5), 5)
     return {
         "pcg_ms_20_segments": round(pcg_ms, 3),
         "pcg_mesh_ms_20_segments": round(mesh_ms, 3),
         "sim_steps_per_s_1_vessel_6_traffic": round(steps_per_s, 1),
         "collision_checks_per_s": round(checks_per_s, 1),
+        "collision_checks_per_s_batch_4096": round(4096 / (batch_ms / 1000.0), 1),
     }
