@@ -602,6 +602,12 @@ def _chunks(items: list[int], size: int) -> list[list[int]]:
     return [items[i : i + size] for i in range(0, len(items), size)]
 
 
+def _init_local_worker() -> None:
+    """One rasteriser thread per worker process (Mesa llvmpipe), unless the user set it: the
+    processes already use the cores. The images do not depend on the thread count."""
+    os.environ.setdefault("LP_NUM_THREADS", "1")
+
+
 def _run_local(
     cfg_json: str, out: str, todo: list[int], workers: int, chunk: int, progress: Callable[[int], None]
 ) -> None:
@@ -612,7 +618,9 @@ def _run_local(
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_local_worker
+    ) as ex:
         futs = [ex.submit(make_frames, cfg_json, out, c) for c in _chunks(todo, chunk)]
         for f in as_completed(futs):
             progress(len(f.result()))
