@@ -68,3 +68,15 @@ def test_gnss_imu_radar_follow_the_simulator():
     assert a[2] == pytest.approx(-9.80665) and a[0] == pytest.approx(st.nu_dot_b[0] - st.nu_b[1] * st.nu_b[2], abs=0.05)
     rd = radar.data
     assert rd.image.shape == (1, 256, 256) and len(rd.detections[0]) >= 1
+
+
+def test_lidar_sees_a_teleported_vessel_without_a_step():
+    sim = _channel_sim()
+    lidar = Lidar(LidarCfg(channels=1, measurements_per_cycle=1, vertical_fov_upper_rad=0.0, range_m=100,
+                           mount=SensorMount(p_bs_b=(0.0, 0.0, -1.0))))  # fmt: skip
+    lidar.update(sim, "ego", sim.time_s)
+    before = lidar.data.ranges_m[0, 0]
+    sim.set_pose("other", 160.0, 5.0, 0.0)
+    lidar.update(sim, "ego", sim.time_s)
+    assert lidar.data.labels() == ["other"]
+    assert lidar.data.ranges_m[0, 0] == pytest.approx(before + 30.0, abs=0.05)

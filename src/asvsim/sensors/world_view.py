@@ -20,14 +20,13 @@ class CasterCache:
     hulls (vessels, traffic; the carrying vessel included) are rebuilt at every call.
 
     Several sensors may share one cache (pass it to their constructors) to build the static
-    Embree scene only once.
+    Embree scene only once (a cache serves one simulator thread at a time).
     """
 
     def __init__(self, *, threads: int = 1) -> None:
         self.threads = threads
         self._scene: Any = None
         self._caster: SceneCaster | None = None
-        self._dyn_key: tuple[int, float] | None = None
 
     def for_sim(self, sim: Any) -> SceneCaster:
         """The caster with the simulator's current dynamic geometry."""
@@ -36,11 +35,9 @@ class CasterCache:
                 self._caster.close()
             self._scene = sim.scene
             self._caster = SceneCaster(sim.scene.static_mesh(), threads=self.threads)
-            self._dyn_key = None
-        key = (id(sim), float(sim.time_s), int(getattr(sim, "step_count", 0)))
-        if key != self._dyn_key:
-            self._caster.set_dynamic(sim.dynamic_meshes())
-            self._dyn_key = key
+        # rebuilt at every call (about a millisecond for 20 hulls): poses may change without a step
+        # (set_pose, restore), so no cache key on the clock is safe
+        self._caster.set_dynamic(sim.dynamic_meshes())
         return self._caster
 
 
