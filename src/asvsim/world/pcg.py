@@ -86,9 +86,7 @@ class PortParams:
             if lo > hi:
                 raise ValueError(f"pcg {name}: min {lo} > max {hi}")
             if lo < lo_allowed or hi > hi_allowed:
-                raise ValueError(
-                    f"pcg {name}: ({lo}, {hi}) outside the allowed range [{lo_allowed}, {hi_allowed}]"
-                )
+                raise ValueError(f"pcg {name}: ({lo}, {hi}) outside the allowed range [{lo_allowed}, {hi_allowed}]")
             object.__setattr__(self, name, (lo, hi))
 
         for name, lo in (("segments", 1), ("inlets", 0), ("tries_per_segment", 1), ("max_attempts", 1)):
@@ -338,14 +336,10 @@ def _place_inlets(
         half_w = 0.5 * widths[k]
         # Basin rectangle in the segment frame (x along, y to starboard), from the channel centre
         # line out to the channel edge + depth, then into the world.
-        rect = np.array(
-            box(along - 0.5 * opening, 0.0, along + 0.5 * opening, half_w + depth).exterior.coords
-        )
+        rect = np.array(box(along - 0.5 * opening, 0.0, along + 0.5 * opening, half_w + depth).exterior.coords)
         rect[:, 1] *= side
         c, s = math.cos(headings[k]), math.sin(headings[k])
-        world = np.c_[
-            centre[k, 0] + c * rect[:, 0] - s * rect[:, 1], centre[k, 1] + s * rect[:, 0] + c * rect[:, 1]
-        ]
+        world = np.c_[centre[k, 0] + c * rect[:, 0] - s * rect[:, 1], centre[k, 1] + s * rect[:, 0] + c * rect[:, 1]]
         basin = Polygon(world)
         outer_part = basin.difference(channel)
         # The basin (with its walls) must not reach other water: everything beyond its own opening.
