@@ -147,8 +147,14 @@ def test_ray_gives_the_same_bytes(reference: Path, tmp_path: Path):
     pytest.importorskip("ray")
     out = tmp_path / "ray"
     env = {**os.environ, "RAY_AUTH_MODE": "disabled"}
-    subprocess.run(cli(out, "--ray", "local"), check=True, timeout=300, env=env,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(
+        cli(out, "--ray", "local"),
+        check=True,
+        timeout=300,
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     assert tree(out) == tree(reference)
 
 
@@ -187,3 +193,65 @@ def test_png_encoder_roundtrip():
         back = iio.imread(encode_png(img), extension=".png")
         assert back.dtype == img.dtype and np.array_equal(back, img)
     assert encode_png(img) == encode_png(img.copy())
+
+
+def test_path_mode_sails_the_path_and_random_mode_stays_in_free_water():
+    from shapely.geometry import Point
+
+    from asvsim.datasets.generate import DatasetWorld
+
+    w = DatasetWorld(
+        DatasetConfig(
+            "port",
+            3,
+            poses="path",
+            width=32,
+            height=24,
+            traffic=0,
+            buoys=0,
+            lidar=False,
+            radar=False,
+            speed_mps=3.0,
+            frame_dt_s=2.0,
+        )
+    )
+    rng = np.random.default_rng(0)
+    # port's path runs from the vessel's start (0, 0) north to the goal (1000, 0)
+    for k in range(5):
+        np.testing.assert_allclose(w.ego_pose(k, rng), [6.0 * k, 0.0, 0.0], atol=1e-9)
+    back = w.ego_pose(int(1000 / 6.0) + 10, rng)  # past the goal it sails back, heading south
+    assert abs(abs(back[2]) - np.pi) < 1e-9
+    r = DatasetWorld(DatasetConfig("lake", 3, width=32, height=24, lidar=False, radar=False))
+    for k in range(20):
+        eta = r.ego_pose(k, np.random.default_rng(k))
+        assert r.free_water.contains(Point(eta[:2]))
+    with pytest.raises(ValueError, match="no path"):
+        DatasetWorld(DatasetConfig("lake", 1, poses="path", lidar=False, radar=False))
+
+
+def test_traffic_3d_boxes_project_into_their_2d_boxes(reference: Path):
+    checked = 0
+    for k in range(8):
+        lab = json.loads((reference / "labels" / f"{k:06d}.json").read_text())
+        for b in lab["boxes"]:
+            b3 = b.get("box3d")
+            if b3 is None or b["class"] != "vessel" or None in b3["corners_uv"]:
+                continue
+            x1, y1, x2, y2 = b["bbox_xyxy"]
+            if x1 == 0 or y1 == 0 or x2 == 95 or y2 == 71:
+                continue  # cut by the image border
+            c = np.array(b3["corners_uv"])
+            # the visible silhouette lies inside the projected 3-D box (plus a pixel)
+            assert c[:, 0].min() - 1 <= x1 and x2 + 1 <= c[:, 0].max() + 1
+            assert c[:, 1].min() - 1 <= y1 and y2 + 1 <= c[:, 1].max() + 1
+            checked += 1
+    assert checked > 0
+
+
+def test_cli_errors_name_the_problem(tmp_path: Path, capsys):
+    from asvsim.cli.main import main
+
+    assert main(["dataset", "--scenario", "atlantis", "--frames", "1", "--out", str(tmp_path), "--quiet"]) == 2
+    assert "atlantis" in capsys.readouterr().err
+    assert main(["dataset", "--scenario", "pcg:1", "--frames", "0", "--out", str(tmp_path), "--quiet"]) == 2
+    assert "frames" in capsys.readouterr().err

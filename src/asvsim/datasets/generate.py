@@ -64,7 +64,7 @@ from asvsim.sensors.camera import (
     segmentation_colormap,
     segmentation_names,
 )
-from asvsim.sensors.camera_labels import Box3D, box3d_from_mesh, boxes_from_ids, project_points
+from asvsim.sensors.camera_labels import Box3D, box3d_corners, box3d_from_mesh, boxes_from_ids, project_points
 from asvsim.sensors.camera_render import Lighting
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh
 
@@ -427,13 +427,16 @@ class DatasetWorld:
             }
             b3 = self._box3d(oi, traffic)
             if b3 is not None:
-                uv, dz = project_points(data.view, np.asarray(b3.center_n))
+                uv, dz = project_points(data.view, np.vstack([b3.center_n, box3d_corners(b3)]))
                 box["box3d"] = {
                     "center_n": list(b3.center_n),
                     "size_lwh": list(b3.size),
                     "yaw": b3.yaw,
                     "center_uv": [float(uv[0, 0]), float(uv[0, 1])],
                     "center_depth_m": float(dz[0]),
+                    "corners_uv": [
+                        [float(a), float(b)] if d > 0 else None for (a, b), d in zip(uv[1:], dz[1:], strict=True)
+                    ],
                 }
             boxes.append(box)
             x, y, w, h = b.xywh
