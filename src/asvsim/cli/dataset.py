@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 
 from asvsim.datasets.generate import DatasetConfig, generate_dataset
 
@@ -91,7 +92,15 @@ def run(args: argparse.Namespace) -> int:
         radar=not args.no_radar,
         box_classes=tuple(c.strip() for c in args.box_classes.split(",") if c.strip()),
     )
-    manifest = generate_dataset(cfg, args.out, workers=args.workers, ray_address=args.ray, progress_bar=not args.quiet)
+    from asvsim.sensors.camera_render import RenderUnavailable
+
+    try:
+        manifest = generate_dataset(
+            cfg, args.out, workers=args.workers, ray_address=args.ray, progress_bar=not args.quiet
+        )
+    except RenderUnavailable as exc:
+        print(f"asvsim dataset: error: {exc}", file=sys.stderr)
+        return 2
     summary = {
         "out": args.out,
         "frames": manifest["frames"],

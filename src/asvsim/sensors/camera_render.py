@@ -191,6 +191,10 @@ void main() {
 )
 
 
+class RenderUnavailable(RuntimeError):
+    """No OpenGL context could be made on this machine (EGL/Mesa runtime missing)."""
+
+
 @dataclass(frozen=True)
 class Lighting:
     """Sun, sky and fog of a rendered view.
@@ -345,7 +349,13 @@ class Renderer:
         self.origin_n = np.zeros(3) if origin_n is None else np.asarray(origin_n, dtype=np.float64)
         self.cull_back_faces = bool(cull_back_faces)
         kwargs = {"backend": backend} if backend else {}
-        self.ctx = moderngl.create_standalone_context(require=330, **kwargs)
+        try:
+            self.ctx = moderngl.create_standalone_context(require=330, **kwargs)
+        except Exception as exc:  # noqa: BLE001 - moderngl raises plain Exception subclasses
+            raise RenderUnavailable(
+                f"no OpenGL 3.3 context (backend={backend!r}): {exc}. Headless rendering needs the "
+                "EGL/Mesa runtime: apt-get install -y libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1"
+            ) from exc
         ctx = self.ctx
         self._mesh_prog = ctx.program(vertex_shader=_MESH_VS, fragment_shader=_MESH_FS)
         self._bg_prog = ctx.program(vertex_shader=_BG_VS, fragment_shader=_BG_FS)
