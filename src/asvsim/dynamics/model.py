@@ -73,6 +73,15 @@ class Disturbances:
         depth = np.asarray(self.depth, dtype=float)
         if np.any(np.isnan(depth)) or np.any(depth <= 0):
             raise ValueError(f"depth must be > 0 m (inf for deep water), got {self.depth!r}")
+        # freeze array fields (read-only copies) so that a Disturbances value never changes after
+        # construction; VesselDynamics relies on that to reuse its packed form
+        for name in ("current_speed", "current_dir", "wind_speed", "wind_dir", "wind_force", "wind_force_dir",
+                     "depth"):
+            value = getattr(self, name)
+            if isinstance(value, np.ndarray):
+                frozen = np.array(value, dtype=float)
+                frozen.flags.writeable = False
+                object.__setattr__(self, name, frozen)
 
     def packed(self, n: int) -> np.ndarray:
         """The (N, 7) per-vessel vector the kernels read (see `fossen.ENV_*`)."""
@@ -145,6 +154,7 @@ class VesselDynamics:
                 params.thrusters[0].tau_thrust_s, w.frontal_area_m2, w.lateral_area_m2, w.c_x, w.c_y, w.c_n,
             ])
         self._shallow_k = shallow_exponent(params.block_coefficient, params.beam_m, params.draft_m)
+        self._packed_cache: tuple[Disturbances, int, np.ndarray, np.ndarray] | None = None
 
     # ------------------------------------------------------------------ state access
     def initial_state(self, n: int, eta_n: np.ndarray | None = None, nu_b: np.ndarray | None = None,
@@ -252,14 +262,27 @@ class VesselDynamics:
             )
         return np.array([blockage_factor(self.params.draft_m, h, self._shallow_k) for h in depth])
 
-    def _prepare(self, x: np.ndarray, thrust: np.ndarray, angle: np.ndarray, env: Disturbances):
+    def _packed(self, env: Disturbances, n: int) -> tuple[np.ndarray, np.ndarray]:
+        cache = self._packed_cache
+        if cache is not None and cache[0] is env and cache[1] == n:
+            return cache[2], cache[3]
+        packed = env.packed(n)
+        shallow = self._shallow(packed)
+        self._packed_cache = (env, n, packed, shallow)
+        return packed, shallow
+
+    def _prepare(self, x: np.ndarray, thrust: np.ndarray, angle: np.ndarray, env: Disturbances,
+                 validate: bool = True):
         if x.ndim != 2 or x.shape[1] != self.state_size or x.dtype != np.float64:
             raise ValueError(f"x must be a float64 array of shape (N, {self.state_size}), got {x.shape} {x.dtype}")
         n = x.shape[0]
-        thrust, angle = self.validate_controls(thrust, angle, n=n)
-        cmd = np.ascontiguousarray(np.concatenate([thrust, angle], axis=1))
-        packed = env.packed(n)
-        return cmd, packed, self._shallow(packed)
+        if validate:
+            thrust, angle = self.validate_controls(thrust, angle, n=n)
+        cmd = np.ascontiguousarray(np.concatenate([thrust, angle], axis=1), dtype=np.float64)
+        if cmd.shape != (n, 2 * self.n_thrusters):
+            raise ValueError(f"thrust and angle must be ({n}, {self.n_thrusters}) arrays, got {cmd.shape}")
+        packed, shallow = self._packed(env, n)
+        return cmd, packed, shallow
 
     def derivatives(self, x: np.ndarray, thrust: np.ndarray, angle: np.ndarray, env: Disturbances = CALM,
                     t: float = 0.0) -> np.ndarray:
@@ -276,10 +299,13 @@ class VesselDynamics:
         return self.derivatives(x, thrust, angle, env, t)[:, 3:6]
 
     def step(self, x: np.ndarray, thrust: np.ndarray, angle: np.ndarray, env: Disturbances = CALM,
-             dt: float = 0.01, t: float = 0.0, nsteps: int = 1, integrator: str | None = None) -> np.ndarray:
+             dt: float = 0.01, t: float = 0.0, nsteps: int = 1, integrator: str | None = None,
+             validate: bool = True) -> np.ndarray:
         """Advance the batch by `nsteps` fixed steps of `dt` seconds with constant commands.
 
         Returns a new array; `x` is left unchanged (also when a ValueError rejects the input).
+        validate=False skips the range checks of the commands (for callers such as the Simulator
+        that validated them when they were set); they must then be (N, K) arrays.
         """
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
@@ -288,7 +314,7 @@ class VesselDynamics:
         method = INTEGRATORS.get(integrator or self.integrator)
         if method is None:
             raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
-        cmd, packed, shallow = self._prepare(x, thrust, angle, env)
+        cmd, packed, shallow = self._prepare(x, thrust, angle, env, validate)
         out = np.array(x, dtype=np.float64, order="C", copy=True)
         integrate_batch(self._model, method, out, cmd, packed, self._M, self._Minv, self._damp, self._thr,
                         self._geo, self._coef, float(t), float(dt), int(nsteps), self._original, shallow,

@@ -558,7 +558,7 @@ class Simulator:
             before = {}
             for g in self._groups.values():
                 before[g.type] = g.x
-                g.x = g.dyn.step(g.x, g.thrust, g.angle, self._env(g), self.physics_dt, t)
+                g.x = g.dyn.step(g.x, g.thrust, g.angle, self._env(g), self.physics_dt, t, validate=False)
             for vtype, (x, thrust, angle, _names) in self._npcs.items():
                 dyn = self._npc_dyn[vtype]
                 self._npcs[vtype][0] = dyn.step(x, thrust, angle, self._npc_env(dyn, x), self.physics_dt, t)
