@@ -1,0 +1,296 @@
+"""Configuration of the port-navigation task (the paper's RL experiment, Table 5) and its variants.
+
+Everything is a frozen, keyword-only dataclass validated on construction: a wrong value raises
+ValueError naming the field and the allowed values. `default_config()` is the paper's set-up;
+variants are built with `dataclasses.replace` or the named factories below.
+
+Units: SI (m, s, rad) except the normalised thruster commands (thrust s, angle a with 0.5 =
+straight ahead, as `asvsim.dynamics.VesselDynamics.validate_controls`) and the LiDAR's field of
+view in degrees (as the paper's table).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Literal
+
+ActionKind = Literal["paper", "bow", "reverse", "bow_reverse"]
+ACTION_KINDS: tuple[str, ...] = ("paper", "bow", "reverse", "bow_reverse")
+
+
+def _finite(name: str, v: object, lo: float = -math.inf, hi: float = math.inf, lo_open: bool = False) -> None:
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ValueError(f"{name}: must be a finite number, got {v!r}")
+    if v < lo or v > hi or (lo_open and v == lo):
+        br = "(" if lo_open else "["
+        raise ValueError(f"{name}: must be in {br}{lo}, {hi}], got {v!r}")
+
+
+def _pair(name: str, v: object, lo: float = -math.inf, hi: float = math.inf) -> tuple[float, float]:
+    if not isinstance(v, (tuple, list)) or len(v) != 2:
+        raise ValueError(f"{name}: must be a (min, max) pair, got {v!r}")
+    _finite(f"{name}[0]", v[0], lo, hi)
+    _finite(f"{name}[1]", v[1], lo, hi)
+    if v[0] > v[1]:
+        raise ValueError(f"{name}: min {v[0]} > max {v[1]}")
+    return float(v[0]), float(v[1])
+
+
+def _int(name: str, v: object, lo: int) -> None:
+    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+        raise ValueError(f"{name}: must be an integer >= {lo}, got {v!r}")
+
+
+@dataclass(frozen=True, kw_only=True)
+class LidarSpec:
+    """The agent's LiDAR (paper Table 5) and its pooling into sectors.
+
+    Attributes:
+        channels: lasers (8).
+        measurements_per_cycle: azimuth steps per channel (450), both ends of the FOV measured.
+        range_m: maximum range along the ray, m (1000).
+        vertical_fov_deg: (lower, upper) elevation of the lowest and highest channel, degrees,
+            positive up ((-10, -2)).
+        mount_z_m: sensor height in the body frame, m, NED (negative = above the water line).
+            Not given by the paper; -1.0 keeps buoys and quay walls in view down to 0 m.
+        sectors: number of equal azimuth sectors the ranges are min-pooled into (36 = 10 deg).
+    """
+
+    channels: int = 8
+    measurements_per_cycle: int = 450
+    range_m: float = 1000.0
+    vertical_fov_deg: tuple[float, float] = (-10.0, -2.0)
+    mount_z_m: float = -1.0
+    sectors: int = 36
+
+    def __post_init__(self) -> None:
+        _int("lidar.channels", self.channels, 1)
+        _int("lidar.measurements_per_cycle", self.measurements_per_cycle, 2)
+        _int("lidar.sectors", self.sectors, 1)
+        _finite("lidar.range_m", self.range_m, 0.0, lo_open=True)
+        lo, hi = _pair("lidar.vertical_fov_deg", self.vertical_fov_deg, -89.0, -0.01)
+        object.__setattr__(self, "vertical_fov_deg", (lo, hi))
+        _finite("lidar.mount_z_m", self.mount_z_m, -50.0, 0.0)
+        if self.sectors > self.measurements_per_cycle - 1:
+            raise ValueError(
+                f"lidar.sectors: must be <= measurements_per_cycle - 1 ({self.measurements_per_cycle - 1}), "
+                f"got {self.sectors}"
+            )
+
+    @property
+    def n_rays(self) -> int:
+        """Rays per scan (channels x measurements)."""
+        return self.channels * self.measurements_per_cycle
+
+
+@dataclass(frozen=True, kw_only=True)
+class WorldSpec:
+    """The procedural port channels (`asvsim.world.pcg.PortParams`) and the traffic in them.
+
+    Attributes:
+        segments: (min, max) number of channel sections (= waypoints) per port, drawn uniformly.
+            The paper does not give it; 4 sections of 30-60 m fit the 800-step limit at the
+            0.7-thrust cruise speed (about 1.5 m/s).
+        length_m, angle_deg, width_m: PortParams ranges (section length, turn, width).
+        static_obstacles: buoys per episode (4); dynamic_obstacles: moving vessels (2).
+        traffic_speed_mps: (min, max) speed of the moving vessels, m/s.
+        regen_every: episodes per port (10).
+    """
+
+    segments: tuple[int, int] = (4, 4)
+    length_m: tuple[float, float] = (30.0, 60.0)
+    angle_deg: tuple[float, float] = (-45.0, 45.0)
+    width_m: tuple[float, float] = (25.0, 45.0)
+    static_obstacles: int = 4
+    dynamic_obstacles: int = 2
+    traffic_speed_mps: tuple[float, float] = (0.5, 2.0)
+    regen_every: int = 10
+
+    def __post_init__(self) -> None:
+        s = self.segments
+        if not isinstance(s, (tuple, list)) or len(s) != 2 or not all(isinstance(v, int) for v in s):
+            raise ValueError(f"world.segments: must be a (min, max) pair of integers, got {s!r}")
+        if s[0] < 1 or s[0] > s[1]:
+            raise ValueError(f"world.segments: need 1 <= min <= max, got {s!r}")
+        object.__setattr__(self, "segments", (int(s[0]), int(s[1])))
+        object.__setattr__(self, "length_m", _pair("world.length_m", self.length_m, 1.0))
+        object.__setattr__(self, "angle_deg", _pair("world.angle_deg", self.angle_deg, -90.0, 90.0))
+        object.__setattr__(self, "width_m", _pair("world.width_m", self.width_m, 8.0))
+        object.__setattr__(self, "traffic_speed_mps", _pair("world.traffic_speed_mps", self.traffic_speed_mps, 0.0))
+        _int("world.static_obstacles", self.static_obstacles, 0)
+        _int("world.dynamic_obstacles", self.dynamic_obstacles, 0)
+        _int("world.regen_every", self.regen_every, 1)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RandomizationSpec:
+    """Domain randomisation per episode (all off by default; the paper randomises only the world).
+
+    Attributes:
+        mass_scale: (min, max) factor on the mass matrix.
+        damping_scale: (min, max) factor on every damping coefficient.
+        current_speed_mps: (min, max) current speed, m/s; direction uniform.
+        wind_speed_mps: (min, max) wind speed, m/s; direction uniform.
+    """
+
+    mass_scale: tuple[float, float] = (1.0, 1.0)
+    damping_scale: tuple[float, float] = (1.0, 1.0)
+    current_speed_mps: tuple[float, float] = (0.0, 0.0)
+    wind_speed_mps: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mass_scale", _pair("randomization.mass_scale", self.mass_scale, 0.1, 10.0))
+        object.__setattr__(self, "damping_scale", _pair("randomization.damping_scale", self.damping_scale, 0.1, 10.0))
+        object.__setattr__(
+            self, "current_speed_mps", _pair("randomization.current_speed_mps", self.current_speed_mps, 0.0, 5.0)
+        )
+        object.__setattr__(
+            self, "wind_speed_mps", _pair("randomization.wind_speed_mps", self.wind_speed_mps, 0.0, 40.0)
+        )
+
+    @property
+    def params_randomized(self) -> bool:
+        """True when mass or damping vary (the vessel model changes per episode)."""
+        return self.mass_scale != (1.0, 1.0) or self.damping_scale != (1.0, 1.0)
+
+    @property
+    def enabled(self) -> bool:
+        """True when anything is randomised."""
+        return self.params_randomized or self.current_speed_mps != (0.0, 0.0) or self.wind_speed_mps != (0.0, 0.0)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PortNavConfig:
+    """The port-navigation task (paper Sec. V-B2 and Table 5).
+
+    Attributes:
+        vessel: registry name of the vessel (MilliAmpere: rear thruster 0, bow thruster 1).
+        action: "paper" (rear thrust in [0, 0.7], rear angle in [0.48, 0.52]); "bow" adds a
+            sideways bow thrust in [-bow_max, bow_max]; "reverse" lets the rear thrust run in
+            [-0.7, 0.7]; "bow_reverse" both.
+        thrust_max: upper bound of the rear thrust command (0.7).
+        angle_range: (min, max) rear angle command (0.48, 0.52).
+        bow_max: bow thrust bound for the "bow" action spaces.
+        control_hz: agent decisions per second (4).
+        physics_dt_s: physics step, s (RK4); 0.05 s keeps 5 steps per decision.
+        max_steps: decisions before truncation (800).
+        waypoint_radius_m: a waypoint counts as reached inside this distance, m (10).
+        progress_weight, time_penalty, goal_reward, collision_penalty: eqs. 18-19.
+        mode: physics mode ("paper" or "asvsim").
+        lidar, world, randomization: sub-configurations.
+    """
+
+    vessel: str = "milliampere"
+    action: ActionKind = "paper"
+    thrust_max: float = 0.7
+    angle_range: tuple[float, float] = (0.48, 0.52)
+    bow_max: float = 0.5
+    control_hz: float = 4.0
+    physics_dt_s: float = 0.05
+    max_steps: int = 800
+    waypoint_radius_m: float = 10.0
+    progress_weight: float = 1.0
+    time_penalty: float = 0.1
+    goal_reward: float = 500.0
+    collision_penalty: float = 100.0
+    mode: Literal["paper", "asvsim"] = "paper"
+    lidar: LidarSpec = field(default_factory=LidarSpec)
+    world: WorldSpec = field(default_factory=WorldSpec)
+    randomization: RandomizationSpec = field(default_factory=RandomizationSpec)
+
+    def __post_init__(self) -> None:
+        if self.action not in ACTION_KINDS:
+            raise ValueError(f"action: must be one of {', '.join(ACTION_KINDS)}, got {self.action!r}")
+        if self.mode not in ("paper", "asvsim"):
+            raise ValueError(f"mode: must be 'paper' or 'asvsim', got {self.mode!r}")
+        if not isinstance(self.vessel, str) or not self.vessel:
+            raise ValueError(f"vessel: must be a registry name, got {self.vessel!r}")
+        _finite("thrust_max", self.thrust_max, 0.0, 1.0, lo_open=True)
+        object.__setattr__(self, "angle_range", _pair("angle_range", self.angle_range, 0.0, 1.0))
+        _finite("bow_max", self.bow_max, 0.0, 1.0, lo_open=True)
+        _finite("control_hz", self.control_hz, 0.0, 100.0, lo_open=True)
+        _finite("physics_dt_s", self.physics_dt_s, 0.0, 0.5, lo_open=True)
+        n = self.control_dt_s / self.physics_dt_s
+        if abs(n - round(n)) > 1e-9 or round(n) < 1:
+            raise ValueError(
+                f"physics_dt_s: 1 / control_hz ({self.control_dt_s} s) must be a whole multiple of it, "
+                f"got {self.physics_dt_s}"
+            )
+        _int("max_steps", self.max_steps, 1)
+        _finite("waypoint_radius_m", self.waypoint_radius_m, 0.0, lo_open=True)
+        for name in ("progress_weight", "time_penalty", "goal_reward", "collision_penalty"):
+            _finite(name, getattr(self, name))
+        for name, cls in (("lidar", LidarSpec), ("world", WorldSpec), ("randomization", RandomizationSpec)):
+            if not isinstance(getattr(self, name), cls):
+                raise ValueError(f"{name}: must be a {cls.__name__}, got {type(getattr(self, name)).__name__}")
+
+    @property
+    def control_dt_s(self) -> float:
+        """Seconds per agent decision."""
+        return 1.0 / self.control_hz
+
+    @property
+    def substeps(self) -> int:
+        """Physics steps per decision."""
+        return int(round(self.control_dt_s / self.physics_dt_s))
+
+    @property
+    def uses_bow(self) -> bool:
+        """The action space includes the bow thruster."""
+        return self.action in ("bow", "bow_reverse")
+
+    @property
+    def uses_reverse(self) -> bool:
+        """The rear thrust may be negative (astern)."""
+        return self.action in ("reverse", "bow_reverse")
+
+
+def default_config() -> PortNavConfig:
+    """The paper's task: MilliAmpere, rear thruster only, Table 5 values."""
+    return PortNavConfig()
+
+
+def extended_config() -> PortNavConfig:
+    """The paper's task with the bow thruster and reverse thrust in the action space."""
+    return PortNavConfig(action="bow_reverse")
+
+
+def randomized_config() -> PortNavConfig:
+    """The paper's task with domain randomisation of mass, damping, current and wind."""
+    return PortNavConfig(
+        randomization=RandomizationSpec(
+            mass_scale=(0.8, 1.2), damping_scale=(0.8, 1.2), current_speed_mps=(0.0, 0.3), wind_speed_mps=(0.0, 6.0)
+        )
+    )
+
+
+def bow_config() -> PortNavConfig:
+    """The paper's task with a sideways bow thrust added to the action space."""
+    return PortNavConfig(action="bow")
+
+
+def reverse_config() -> PortNavConfig:
+    """The paper's task with astern thrust allowed on the rear unit."""
+    return PortNavConfig(action="reverse")
+
+
+#: named task variants (the registered ids' `variant` argument).
+VARIANTS = {
+    "paper": default_config,
+    "bow": bow_config,
+    "reverse": reverse_config,
+    "extended": extended_config,
+    "randomized": randomized_config,
+}
+
+
+def config_for(variant: str = "paper", config: PortNavConfig | None = None) -> PortNavConfig:
+    """`config` if given, else the named variant's configuration."""
+    if config is not None:
+        if not isinstance(config, PortNavConfig):
+            raise ValueError(f"config: must be a PortNavConfig, got {type(config).__name__}")
+        return config
+    if variant not in VARIANTS:
+        raise ValueError(f"variant: must be one of {', '.join(VARIANTS)}, got {variant!r}")
+    return VARIANTS[variant]()

@@ -1,0 +1,488 @@
+"""`PortNavigationVectorEnv`: N port-navigation environments stepped as one numpy batch.
+
+Gymnasium `VectorEnv` API (`asvsim/PortNavigation-v0` via `gymnasium.make_vec(...,
+vectorization_mode="vector_entry_point")`), same-step autoreset: when an episode ends, `step`
+returns the first observation of the next one, and `info["final_obs"]` / `info["final_info"]`
+(with `info["_final_obs"]` masks) hold the last observation and info of the finished one.
+
+It reproduces `PortNavigationEnv` without the per-vessel `Simulator`:
+
+* physics: the vessels of all environments are one `VesselDynamics` batch (grouped by vessel
+  variant under domain randomisation), integrated over the control period in one call;
+* collisions: environments whose hull or a traffic object comes within reach during the step are
+  re-integrated step by step from the same state and checked with the same world-layer tests the
+  `Simulator` uses (`StaticCollider`, `footprint_contact`, `grounding_contact`), with its "stop"
+  response; the others cannot have touched anything;
+* traffic: `asvsim.world.traffic.spawn_traffic` with the same Generator seeds, poses as
+  `TrafficObject.pose_at` (straight runs) evaluated for the whole batch;
+* LiDAR: `asvsim.envs.prism_lidar.PrismLidar`, the 2.5-D reduction of the Embree LiDAR;
+* observation and reward: the shared functions of `asvsim.envs.observation` / `.reward`.
+
+Sub-environment i is seeded with `seed + i` (as Gymnasium's SyncVectorEnv), so for the same seeds
+it runs the same episodes as N `PortNavigationEnv`s; `tests/envs` checks that they agree.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+import shapely
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+from shapely.geometry import Polygon
+
+from asvsim.dynamics import Disturbances, VesselDynamics
+from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
+from asvsim.envs.config import PortNavConfig, config_for
+from asvsim.envs.episode import (
+    EpisodePlan,
+    WorldPlan,
+    action_to_controls,
+    draw_episode,
+    make_world,
+    traffic_config,
+    traffic_path,
+    vessel_type,
+)
+from asvsim.envs.observation import pool_sectors, port_observation, waypoint_triplet
+from asvsim.envs.port_navigation import lidar_cfg, spaces_for
+from asvsim.envs.prism_lidar import PrismLidar
+from asvsim.envs.reward import TERM_NAMES, advance_waypoints, reward_terms, total
+from asvsim.sensors.lidar_pattern import ray_angles_rad
+from asvsim.vessels import get_vessel
+from asvsim.world.collision import StaticCollider, footprint_contact, grounding_contact
+from asvsim.world.scene import SemanticClass, hull_footprint
+from asvsim.world.traffic import TrafficObject, spawn_traffic
+
+_PAD = 12  # traffic outline points (buoys: 12-gon; hulls padded with their last point)
+_MARGIN_M = 1.0  # extra reach for the "might have touched" test
+
+
+@dataclass
+class _StaticWorld:
+    """Per-port geometry the batch needs (built once per world seed)."""
+
+    world: WorldPlan
+    collider: StaticCollider
+    boundary: Any  # shapely LineString of the water outline (distance queries)
+    p_in: np.ndarray  # water-outline edges (enter the quay), (E1, 2)
+    q_in: np.ndarray
+    p_out: np.ndarray  # quay outer edges (leave it), (E2, 2)
+    q_out: np.ndarray
+    z_top: float
+    z_bottom: float
+    depth: float
+
+
+def _ring_edges(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    r = np.asarray(ring, float)
+    return r, np.roll(r, -1, axis=0)
+
+
+def _static_world(world: WorldPlan) -> _StaticWorld:
+    scene = world.port.scene
+    quay = next(o for o in scene.objects if o.semantic == SemanticClass.QUAY_WALL)
+    p_in, q_in = _ring_edges(quay.holes_n[0])
+    p_out, q_out = _ring_edges(quay.footprint_n)
+    return _StaticWorld(
+        world, StaticCollider(scene), shapely.LinearRing(quay.holes_n[0]), p_in, q_in, p_out, q_out,
+        float(quay.z_top), float(quay.z_bottom), float(scene.depth),
+    )  # fmt: skip
+
+
+class PortNavigationVectorEnv(VectorEnv):
+    """N port-navigation environments as one batch (see the module docstring).
+
+    Args:
+        num_envs: number of environments N.
+        config: task configuration (default: the paper's).
+        world_seeds: fixed PCG world seeds shared by every environment, or one tuple per
+            environment (evaluation); None = random training worlds.
+        variant: named configuration when `config` is None (see `asvsim.envs.config.VARIANTS`).
+    """
+
+    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
+
+    def __init__(
+        self,
+        num_envs: int = 16,
+        config: PortNavConfig | None = None,
+        world_seeds: Sequence[int] | Sequence[Sequence[int]] | None = None,
+        render_mode: str | None = None,
+        variant: str = "paper",
+    ) -> None:
+        if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+            raise ValueError(f"num_envs: must be an integer >= 1, got {num_envs!r}")
+        if render_mode is not None:
+            raise ValueError(f"render_mode: only None is supported, got {render_mode!r}")
+        self.cfg = config_for(variant, config)
+        cfg = self.cfg
+        if (cfg.uses_bow or cfg.uses_reverse) and cfg.mode == "asvsim":
+            raise ValueError("action: bow and reverse thrust need mode='paper' (the original has no reverse)")
+        self.num_envs = num_envs
+        self.render_mode = None
+        self.single_observation_space, self.single_action_space = spaces_for(cfg)
+        self.observation_space = batch_space(self.single_observation_space, num_envs)
+        self.action_space = batch_space(self.single_action_space, num_envs)
+        self.world_seeds = self._per_env_seeds(world_seeds)
+        lc = lidar_cfg(cfg)
+        az, el = ray_angles_rad(lc)
+        self._ray_azimuth = az
+        self._lidar = PrismLidar(lc.measurements_per_cycle, np.unique(el)[::-1], lc.range_m)
+        if not np.allclose(np.unique(el)[::-1], el[: lc.channels]):
+            raise ValueError("lidar: channel order must run from the top channel down")
+        self._z0 = float(cfg.lidar.mount_z_m)
+        self._n_traffic = cfg.world.static_obstacles + cfg.world.dynamic_obstacles
+        self._worlds: dict[tuple[int, int], _StaticWorld] = {}
+        self._dyn: dict[str, VesselDynamics] = {}
+        self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
+        self._plans: list[EpisodePlan | None] = [None] * num_envs
+        self._episode = np.zeros(num_envs, np.int64)
+        self._static: list[_StaticWorld | None] = [None] * num_envs
+        self._vtype: list[str] = [cfg.vessel] * num_envs
+        self._traffic: list[tuple[TrafficObject, ...]] = [()] * num_envs
+        base = get_vessel(vessel_type(cfg))
+        self._K = base.n_thrusters
+        self._L, self._B, self._T = base.length_m, base.beam_m, base.draft_m
+        self._air = max(1.5, 0.2 * base.length_m)
+        self._r_hull = 0.5 * math.hypot(self._L, self._B)
+        A = self.single_action_space.shape[0]
+        n = num_envs
+        self._x = np.zeros((n, 6 + 2 * self._K))
+        self._thrust = np.zeros((n, self._K))
+        self._angle = np.full((n, self._K), 0.5)
+        self._phys = np.zeros(n, np.int64)
+        self._steps = np.zeros(n, np.int64)
+        self._index = np.zeros(n, np.int64)
+        self._d_prev = np.zeros(n)
+        self._prev_action = np.zeros((n, A))
+        self._wmax = cfg.world.segments[1]
+        self._wps = np.zeros((n, self._wmax, 2))
+        self._counts = np.ones(n, np.int64)
+        self._start = np.zeros((n, 2))
+        self._dist = np.zeros((n, 6))  # current speed, dir, wind speed, dir, wind force, force dir
+        T = self._n_traffic
+        self._tr_outline = np.zeros((n, T, _PAD, 2))
+        self._tr_eta0 = np.zeros((n, T, 3))
+        self._tr_speed = np.zeros((n, T))
+        self._tr_ztop = np.zeros((n, T))
+        self._tr_zbot = np.zeros((n, T))
+        self._tr_radius = np.zeros((n, T))
+        self._has_reset = False
+
+    def _per_env_seeds(self, world_seeds: Any) -> list[tuple[int, ...] | None]:
+        if world_seeds is None:
+            return [None] * self.num_envs
+        seq = list(world_seeds)
+        if seq and all(isinstance(s, (int, np.integer)) for s in seq):
+            return [tuple(int(s) for s in seq)] * self.num_envs
+        if len(seq) != self.num_envs:
+            raise ValueError(f"world_seeds: need one tuple per environment ({self.num_envs}), got {len(seq)}")
+        return [tuple(int(v) for v in s) if s else None for s in seq]
+
+    # ------------------------------------------------------------------ episode set-up
+    def _dynamics(self, vtype: str) -> VesselDynamics:
+        dyn = self._dyn.get(vtype)
+        if dyn is None:
+            dyn = self._dyn[vtype] = VesselDynamics(get_vessel(vtype), mode=self.cfg.mode)
+        return dyn
+
+    def _reset_env(self, i: int) -> None:
+        cfg = self.cfg
+        plan = draw_episode(self._rngs[i], cfg, int(self._episode[i]), self._plans[i], self.world_seeds[i])
+        self._episode[i] += 1
+        self._plans[i] = plan
+        key = (plan.world_seed, plan.segments)
+        sw = self._worlds.get(key)
+        if sw is None:
+            if len(self._worlds) > 4 * self.num_envs:
+                self._worlds.clear()
+            sw = self._worlds[key] = _static_world(make_world(cfg, plan.world_seed, plan.segments))
+        self._static[i] = sw
+        world = sw.world
+        self._vtype[i] = vessel_type(cfg, plan)
+        dyn = self._dynamics(self._vtype[i])
+        self._x[i] = dyn.initial_state(1, eta_n=world.start_pose_n[None])[0]
+        self._thrust[i] = dyn.thrust_state(self._x[i : i + 1])[0]
+        self._angle[i] = 0.5
+        self._phys[i] = 0
+        self._steps[i] = 0
+        # Traffic exactly as Simulator.reset(seed=episode_seed) spawns it.
+        rng = np.random.default_rng(plan.episode_seed)
+        keep = [hull_footprint(self._L, self._B, self._x[i, 0:3])]
+        objs = tuple(spawn_traffic(world.port.scene, traffic_path(world), traffic_config(cfg), rng, keep))
+        self._traffic[i] = objs
+        for k, o in enumerate(objs):
+            outline = o.footprint_at(0.0) if o.is_buoy else hull_footprint(o.length_m, o.beam_m, np.zeros(3))
+            if o.is_buoy:
+                outline = outline - o.eta0_n[:2]
+            pad = np.vstack([outline, np.repeat(outline[-1:], _PAD - len(outline), axis=0)])
+            self._tr_outline[i, k] = pad
+            self._tr_eta0[i, k] = o.eta0_n
+            self._tr_speed[i, k] = o.speed_mps if o.motion == "straight" else 0.0
+            if o.motion == "waypoints":
+                raise ValueError("traffic motion 'waypoints' is not supported by the vector env")
+            self._tr_ztop[i, k] = -o.height_m
+            self._tr_zbot[i, k] = o.draft_m
+            self._tr_radius[i, k] = 0.5 * math.hypot(o.length_m, o.beam_m)
+        self._dist[i] = (
+            (plan.current_speed_mps, plan.current_dir_rad, plan.wind_speed_mps, plan.wind_dir_rad, 0.0, 0.0)
+            if cfg.randomization.enabled
+            else 0.0
+        )
+        w = len(world.waypoints_n)
+        self._counts[i] = w
+        self._wps[i] = world.waypoints_n[-1]
+        self._wps[i, :w] = world.waypoints_n
+        self._start[i] = world.start_pose_n[:2]
+        self._index[i] = 0
+        self._d_prev[i] = float(np.hypot(*(world.waypoints_n[0] - world.start_pose_n[:2])))
+        self._prev_action[i] = 0.0
+
+    def reset(self, *, seed: int | Sequence[int] | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        """Reset every environment; `seed` (int: sub-env i gets seed + i, or one per env)."""
+        if seed is not None:
+            seeds = [seed + i for i in range(self.num_envs)] if isinstance(seed, (int, np.integer)) else list(seed)
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"seed: need {self.num_envs} seeds, got {len(seeds)}")
+            self._rngs = [seeding.np_random(int(s))[0] for s in seeds]
+            self._episode[:] = 0
+            self._plans = [None] * self.num_envs
+        for i in range(self.num_envs):
+            self._reset_env(i)
+        self._has_reset = True
+        return self._observe(np.arange(self.num_envs)), self._reset_info(np.arange(self.num_envs))
+
+    def _reset_info(self, rows: np.ndarray) -> dict:
+        ws = np.zeros(self.num_envs, np.int64)
+        mask = np.zeros(self.num_envs, bool)
+        for i in rows:
+            ws[i] = self._plans[i].world_seed
+            mask[i] = True
+        return {"world_seed": ws, "_world_seed": mask}
+
+    # ------------------------------------------------------------------ physics
+    def _env_rows(self, rows: np.ndarray) -> Disturbances:
+        d = self._dist[rows]
+        depth = np.array([max(self._static[i].depth, self._T / MAX_DRAFT_DEPTH_RATIO) for i in rows])
+        return Disturbances(
+            current_speed=d[:, 0], current_dir=d[:, 1], wind_speed=d[:, 2], wind_dir=d[:, 3],
+            wind_force=d[:, 4], wind_force_dir=d[:, 5], depth=depth,
+        )  # fmt: skip
+
+    def _groups(self, rows: np.ndarray) -> list[tuple[VesselDynamics, np.ndarray]]:
+        if len(self._dyn) == 1:
+            return [(next(iter(self._dyn.values())), rows)]
+        out: dict[str, list[int]] = {}
+        for i in rows:
+            out.setdefault(self._vtype[i], []).append(int(i))
+        return [(self._dynamics(t), np.array(r)) for t, r in out.items()]
+
+    def _integrate(self, rows: np.ndarray, nsteps: int) -> None:
+        for dyn, r in self._groups(rows):
+            self._x[r] = dyn.step(
+                self._x[r], self._thrust[r], self._angle[r], self._env_rows(r), self.cfg.physics_dt_s,
+                float(self._phys[r[0]] * self.cfg.physics_dt_s), nsteps=nsteps,
+            )  # fmt: skip
+
+    def _traffic_poses(self, rows: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """(n, T, 3) traffic poses of envs `rows` at their times t (n,) (TrafficObject.pose_at)."""
+        e0 = self._tr_eta0[rows]
+        speed = self._tr_speed[rows]
+        d = speed * t[:, None]
+        out = e0.copy()
+        out[..., 0] = e0[..., 0] + d * np.cos(e0[..., 2])
+        out[..., 1] = e0[..., 1] + d * np.sin(e0[..., 2])
+        moving = speed != 0.0
+        return np.where(moving[..., None], out, e0)
+
+    def _contact(self, i: int, t: float) -> bool:
+        """The Simulator's per-step collision test for environment i at time t (s)."""
+        sw = self._static[i]
+        eta = self._x[i, 0:3]
+        fp = hull_footprint(self._L, self._B, eta)
+        if sw.collider.check(fp, self._air, self._T) is not None:
+            return True
+        hull_poly = None
+        for o in self._traffic[i]:
+            eta_o = o.pose_at(t)
+            if math.hypot(*(eta_o[:2] - eta[:2])) > self._r_hull + 0.5 * math.hypot(o.length_m, o.beam_m):
+                continue
+            hull_poly = hull_poly or Polygon(fp)
+            if footprint_contact(fp, Polygon(o.footprint_at(t)), o.name, 0, o.semantic, hull_poly) is not None:
+                return True
+        return grounding_contact(sw.world.port.scene, fp, eta[:2], self._T) is not None
+
+    def _step_physics(self) -> np.ndarray:
+        """Advance every env one control period; returns collided (N,) bool."""
+        cfg = self.cfg
+        n = self.num_envs
+        rows = np.arange(n)
+        sub = cfg.substeps
+        dt = cfg.physics_dt_s
+        x0 = self._x.copy()
+        phys0 = self._phys.copy()
+        self._integrate(rows, sub)
+        # Which environments could have touched something during the step?
+        p0, p1 = x0[:, 0:2], self._x[:, 0:2]
+        travel = np.hypot(*(p1 - p0).T)
+        b = np.array([self._static[i].boundary for i in rows], dtype=object)
+        d0 = shapely.distance(b, shapely.points(p0))
+        d1 = shapely.distance(b, shapely.points(p1))
+        near = np.minimum(d0, d1) < self._r_hull + travel + _MARGIN_M
+        if self._n_traffic:
+            t0 = phys0 * dt
+            reach = self._r_hull + self._tr_radius + travel[:, None] + self._tr_speed * sub * dt + _MARGIN_M
+            for pos, t in ((p0, t0), (p1, t0 + sub * dt)):
+                tp = self._traffic_poses(rows, t)
+                dist = np.hypot(tp[..., 0] - pos[:, None, 0], tp[..., 1] - pos[:, None, 1])
+                near |= np.any(dist < reach, axis=1)
+        collided = np.zeros(n, bool)
+        self._phys += sub
+        for i in np.flatnonzero(near):
+            self._x[i] = x0[i]
+            r = np.array([i])
+            for j in range(sub):
+                self._phys[i] = phys0[i] + j
+                before = self._x[i, 0:3].copy()
+                self._integrate(r, 1)
+                t = (phys0[i] + j + 1) * dt
+                if self._contact(i, t):
+                    collided[i] = True
+                    self._x[i, 0:3] = before
+                    self._x[i, 3:6] = 0.0
+            self._phys[i] = phys0[i] + sub
+        return collided
+
+    # ------------------------------------------------------------------ observation
+    def _nu_dot(self, rows: np.ndarray) -> np.ndarray:
+        out = np.zeros((len(rows), 3))
+        pos = {int(i): k for k, i in enumerate(rows)}
+        for dyn, r in self._groups(rows):
+            nd = dyn.nu_dot(self._x[r], self._thrust[r], self._angle[r], self._env_rows(r),
+                            float(self._phys[r[0]] * self.cfg.physics_dt_s))  # fmt: skip
+            out[[pos[int(i)] for i in r]] = nd
+        return out
+
+    def _lidar_sectors(self, rows: np.ndarray) -> np.ndarray:
+        n = len(rows)
+        eta = self._x[rows, 0:3]
+        origin = eta[:, 0:2]
+        psi = eta[:, 2]
+        lid = self._lidar
+        # Static quay: entry through the water outline (slot 0), exit through the outer edge (slot 1).
+        p_in = [self._static[i].p_in for i in rows]
+        env_in = np.repeat(np.arange(n), [len(p) for p in p_in])
+        q_in = np.concatenate([self._static[i].q_in for i in rows])
+        t_in, _ = lid.crossings(origin, psi, np.concatenate(p_in), q_in, env_in, np.zeros(len(env_in), np.int64), 1)
+        p_out = [self._static[i].p_out for i in rows]
+        env_out = np.repeat(np.arange(n), [len(p) for p in p_out])
+        q_out = np.concatenate([self._static[i].q_out for i in rows])
+        t_out, _ = lid.crossings(
+            origin, psi, np.concatenate(p_out), q_out, env_out, np.zeros(len(env_out), np.int64), 1
+        )
+        z_top = np.array([[self._static[i].z_top] for i in rows])
+        z_bot = np.array([[self._static[i].z_bottom] for i in rows])
+        tins, touts, ztops, zbots = [t_in], [t_out], [z_top], [z_bot]
+        T = self._n_traffic
+        if T:
+            t = self._phys[rows] * self.cfg.physics_dt_s
+            tp = self._traffic_poses(rows, t)
+            ol = self._tr_outline[rows]
+            c, s = np.cos(tp[..., 2])[..., None], np.sin(tp[..., 2])[..., None]
+            px = tp[..., 0:1] + c * ol[..., 0] - s * ol[..., 1]
+            py = tp[..., 1:2] + s * ol[..., 0] + c * ol[..., 1]
+            pts = np.stack([px, py], axis=-1)  # (n, T, P, 2)
+            p = pts.reshape(-1, 2)
+            q = np.roll(pts, -1, axis=2).reshape(-1, 2)
+            env = np.repeat(np.arange(n), T * _PAD)
+            slot = np.tile(np.repeat(np.arange(T), _PAD), n)
+            tmin, tmax = lid.crossings(origin, psi, p, q, env, slot, T)
+            tins.append(tmin)
+            touts.append(tmax)
+            ztops.append(self._tr_ztop[rows])
+            zbots.append(self._tr_zbot[rows])
+        ranges = lid.planar_ranges(
+            np.concatenate(tins, axis=1), np.concatenate(touts, axis=1),
+            np.concatenate(ztops, axis=1), np.concatenate(zbots, axis=1), self._z0,
+        )  # fmt: skip
+        return pool_sectors(ranges, self._ray_azimuth, self.cfg.lidar.sectors, self.cfg.lidar.range_m)
+
+    def _observe(self, rows: np.ndarray) -> np.ndarray:
+        prev, cur, nxt = waypoint_triplet(self._wps[rows], self._counts[rows], self._index[rows], self._start[rows])
+        nu = self._x[rows, 3:6]
+        return port_observation(
+            self._x[rows, 0:3], nu, self._nu_dot(rows), prev, cur, nxt, self._prev_action[rows],
+            self._lidar_sectors(rows),
+        )  # fmt: skip
+
+    # ------------------------------------------------------------------ step
+    def step(self, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict]:
+        """Step all environments; finished ones are reset in the same call (see module docstring)."""
+        if not self._has_reset:
+            raise RuntimeError("call reset() before step()")
+        cfg = self.cfg
+        n = self.num_envs
+        a = np.asarray(actions, dtype=np.float32).reshape(n, -1)
+        A = self.single_action_space.shape[0]
+        if a.shape[1] != A or not np.all(np.isfinite(a)):
+            raise ValueError(f"actions: must be ({n}, {A}) finite numbers, got shape {np.shape(actions)}")
+        thrust, angle = action_to_controls(cfg, a, self._K)
+        self._thrust[:] = thrust
+        self._angle[:] = angle
+        collided = self._step_physics()
+        self._steps += 1
+        d_now, self._index, d_prev_next, goal = advance_waypoints(
+            self._x[:, 0:2], self._wps, self._counts, self._index, self._d_prev, cfg.waypoint_radius_m
+        )
+        terms = reward_terms(cfg, self._d_prev, d_now, goal, collided)
+        self._d_prev = d_prev_next
+        self._prev_action = np.clip(a.astype(float), self.single_action_space.low, self.single_action_space.high)
+        reward = total(terms)
+        terminated = goal | collided
+        truncated = (self._steps >= cfg.max_steps) & ~terminated
+        rows = np.arange(n)
+        obs = self._observe(rows)
+        info: dict[str, Any] = {f"reward/{k}": terms[k] for k in TERM_NAMES}
+        info.update(
+            is_success=goal.copy(), collision=collided.copy(), waypoint=self._index.copy(), steps=self._steps.copy(),
+            world_seed=np.array([p.world_seed for p in self._plans], np.int64),
+        )  # fmt: skip
+        done = terminated | truncated
+        if np.any(done):
+            final_obs = np.empty(n, dtype=object)
+            final_info = np.empty(n, dtype=object)
+            for i in np.flatnonzero(done):
+                final_obs[i] = obs[i].copy()
+                final_info[i] = {k: (v[i].item() if hasattr(v[i], "item") else v[i]) for k, v in info.items()}
+            dn = np.flatnonzero(done)
+            for i in dn:
+                self._reset_env(int(i))
+            obs[dn] = self._observe(dn)
+            info["final_obs"] = final_obs
+            info["_final_obs"] = done.copy()
+            info["final_info"] = final_info
+            info["_final_info"] = done.copy()
+        return obs, reward.astype(np.float64), terminated, truncated, info
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Nothing to release."""
+
+    # ------------------------------------------------------------------ inspection
+    def state(self, i: int) -> dict[str, Any]:
+        """Pose, velocity, waypoint index and plan of environment i (for tests and tools)."""
+        return {
+            "eta_n": self._x[i, 0:3].copy(), "nu_b": self._x[i, 3:6].copy(), "waypoint": int(self._index[i]),
+            "plan": self._plans[i], "traffic": self._traffic[i], "time_s": float(self._phys[i] * self.cfg.physics_dt_s),
+        }  # fmt: skip
+
+
+def make_vector_env(num_envs: int = 16, config: PortNavConfig | None = None, **kwargs: Any) -> gym.vector.VectorEnv:
+    """Factory used as the `vector_entry_point` of the registered ids."""
+    return PortNavigationVectorEnv(num_envs=num_envs, config=config, **kwargs)
