@@ -89,3 +89,20 @@ def test_model_prediction_matches_a_single_closed_loop_rollout(dyn):
         lin.prediction.y_e[iv, iw, -1] - res.prediction.y_e[iv, iw, -1],
     )
     assert gap > 0.05
+
+
+def test_dwa_planner_with_model_prediction_avoids_a_wall(dyn):
+    from asvsim.planning.dwa import DWAPlanner
+    from asvsim.planning.obstacle_map import ObstacleMap
+
+    ys = np.linspace(-60.0, 60.0, 241)
+    om = ObstacleMap.from_points(np.stack([np.full_like(ys, 14.0), ys], 1), 0.5, bounds_n=(-30, 60, -60, 60))
+    cfg = DWAConfig()
+    x0 = dyn.initial_state(1, nu_b=[2.0, 0.0, 0.0])
+    predictor = ModelPredictor(dyn).bind(x0)
+    planner = DWAPlanner(cfg, prediction="model", predictor=predictor)
+    res = planner.plan(dyn.eta(x0)[0], 2.0, 0.0, np.array([40.0, 0.0]), om)
+    assert res.feasible
+    assert om.distance(res.trajectory_n[1:, :2]).min() > cfg.d_threshold_m
+    # heading and speed come from the model: the predicted surge stays below the 25 m/s candidates
+    assert res.prediction.speed_end_mps.max() < 3.0

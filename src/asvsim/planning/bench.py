@@ -62,7 +62,8 @@ def run_benchmark(
 
     Keys: ``median_ms`` (vectorised, median over ``n_states x repeats`` calls), ``reference_median_ms``
     (loop reference, one call per state), ``speedup`` (their ratio), ``same_command`` (both chose the
-    same (v, omega) on every state), plus the problem size.
+    same (v, omega) on every state), plus the problem size, and the time of one DWA step that predicts
+    with the vessel model on the (acceleration-limited) Table 4 window.
     """
     if n_states < 1 or repeats < 1:
         raise ValueError(f"n_states, repeats: must be >= 1, got {n_states}, {repeats}")
@@ -96,6 +97,7 @@ def run_benchmark(
         same = same and (res.speed_mps, res.yaw_rate_rad_s) == (ref_v, ref_w)
     median = float(np.median(fast_ms))
     ref_median = float(np.median(ref_ms))
+    model_ms = _model_prediction_ms(_states(1, rng)[0], outline, radar_range_m)
     return {
         "median_ms": round(median, 3),
         "reference_median_ms": round(ref_median, 1),
@@ -108,7 +110,33 @@ def run_benchmark(
         "median_obstacle_cells": int(np.median(n_cells)),
         "p90_ms": round(float(np.percentile(fast_ms, 90)), 3),
         "paper_median_ms": 1300.0,
+        "model_prediction_table4_window_ms": round(model_ms[0], 2),
+        "model_prediction_table4_candidates": model_ms[1],
     }
+
+
+def _model_prediction_ms(
+    state: tuple[np.ndarray, float, float, np.ndarray], outline: np.ndarray, radar_range_m: float
+) -> tuple[float, int]:
+    """Median ms of a DWA step that predicts with the MilliAmpere model, Table 4 window (not the full one)."""
+    from asvsim.dynamics import VesselDynamics
+    from asvsim.planning.model_prediction import ModelPredictor
+    from asvsim.vessels import get_vessel
+
+    eta, v, w, goal = state
+    r = radar_range_m
+    near = outline[np.hypot(outline[:, 0] - eta[0], outline[:, 1] - eta[1]) < r]
+    om = ObstacleMap.from_points(near, 0.5, bounds_n=(eta[0] - r, eta[0] + r, eta[1] - r, eta[1] + r))
+    dyn = VesselDynamics(get_vessel("milliampere"))
+    predictor = ModelPredictor(dyn).bind(dyn.initial_state(1, eta_n=eta, nu_b=[v, 0.0, w]))
+    times = []
+    res = None
+    for _ in range(5):
+        t0 = time.perf_counter()
+        res = plan(eta, v, w, goal, om, DWAConfig(), predictor=predictor)
+        times.append(1e3 * (time.perf_counter() - t0))
+    assert res is not None
+    return float(np.median(times)), res.n_candidates
 
 
 if __name__ == "__main__":
