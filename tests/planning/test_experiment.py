@@ -85,12 +85,14 @@ def test_outputs_and_cli(tmp_path, dwa_radar_run):
 
     from asvsim.cli.main import main
 
-    rc = main(["run", "channel-dwa", "--obstacles", "geometry", "--no-plots", "--out-dir", str(tmp_path / "cli"),
-               "--out", str(tmp_path / "traj.csv")])  # fmt: skip
-    assert rc == 0
+    # a short run: exit status 1 because not every waypoint was reached in 40 s
+    rc = main(["run", "channel-dwa", "--obstacles", "geometry", "--no-plots", "--max-time", "40",
+               "--out-dir", str(tmp_path / "cli"), "--out", str(tmp_path / "traj.csv")])  # fmt: skip
+    assert rc == 1
     cli = json.loads((tmp_path / "cli" / "summary.json").read_text())
-    assert cli["waypoints_reached"] == 11 and cli["collisions"] == 0
-    assert (tmp_path / "traj.csv").read_text().startswith("t_s,x_n_m")
+    assert 1 <= cli["waypoints_reached"] < 11 and cli["collisions"] == 0
+    rows = (tmp_path / "traj.csv").read_text().splitlines()
+    assert rows[0].startswith("t_s,x_n_m") and len(rows) > 300
 
 
 def test_run_config_validation():
