@@ -3,6 +3,7 @@
     asvsim run channel-dwa --out-dir runs/channel-dwa --json
     asvsim run channel-dwa --prediction model --obstacles geometry
     asvsim run channel-mppi --seed 3
+    asvsim run channel-dwa --full-window      # every step scores all 80 x 60 candidates
 
 Each runs :func:`asvsim.planning.experiment.run_channel` and writes into ``--out-dir`` (default
 ``runs/NAME``): ``summary.json``, ``trajectory.png``, ``radar.png``, ``errors.png`` and ``run.npz``
@@ -39,6 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                    help="obstacle map from the radar image or from the channel outline")  # fmt: skip
     g.add_argument("--max-time", type=float, default=900.0, help="give up after this many simulated s")
     g.add_argument("--plan-period", type=float, default=0.5, help="seconds between planner calls")
+    g.add_argument("--full-window", action="store_true",
+                   help="DWA without acceleration limits: the full 4,800-candidate window of Appendix A")  # fmt: skip
     g.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
 
 
@@ -51,6 +54,8 @@ def config_from_args(args: argparse.Namespace) -> ChannelRunConfig:
         max_time_s=float(args.max_time),
         plan_period_s=float(args.plan_period),
     )
+    if getattr(args, "full_window", False):
+        cfg = replace(cfg, dwa=cfg.dwa.full_window())
     changes: dict[str, Any] = {}
     if getattr(args, "seed", None) is not None:
         changes["seed"] = int(args.seed)

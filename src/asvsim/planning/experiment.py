@@ -116,6 +116,7 @@ class ChannelRun:
         command: (T, 2) the (v, omega) setpoint held at each sample.
         switch_times_s: times (s) at which the next waypoint became active.
         plan_ms: wall time of every planner call (ms).
+        plan_candidates: candidates (DWA) or rollouts (MPPI) evaluated by every call.
         collisions: number of contacts that started; collision_times_s: when.
         waypoints_reached: waypoints reached (of ``len(scenario.waypoints_n)``).
         errors: cross-track / heading errors to the active leg at every sample.
@@ -131,6 +132,7 @@ class ChannelRun:
     command: np.ndarray
     switch_times_s: list[float]
     plan_ms: list[float]
+    plan_candidates: list[int]
     collisions: int
     collision_times_s: list[float]
     waypoints_reached: int
@@ -151,6 +153,7 @@ class ChannelRun:
             "rms_heading_error_deg": round(stats["rms_heading_error_deg"], 2),
             "p90_plan_ms": round(float(np.percentile(self.plan_ms, 90)), 3) if self.plan_ms else 0.0,
             "plans": len(self.plan_ms),
+            "median_candidates": int(np.median(self.plan_candidates)) if self.plan_candidates else 0,
             "sim_time_s": round(float(self.time_s[-1]), 2) if len(self.time_s) else 0.0,
             "planner": self.config.planner,
             "prediction": self.config.prediction if self.config.planner == "dwa" else "model",
@@ -239,6 +242,7 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
     rec_t, rec_eta, rec_nu, rec_active, rec_cmd = [], [], [], [], []
     switches: list[float] = []
     plan_ms: list[float] = []
+    plan_candidates: list[int] = []
     collision_times: list[float] = []
     in_contact = False
     snapshot: dict[str, Any] = {}
@@ -274,6 +278,7 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
                 res = plan(eta, float(nu[0]), float(nu[2]), goal, om, cfg.dwa, predictor=predictor)
             command = (res.speed_mps, res.yaw_rate_rad_s)
             plan_ms.append(1e3 * (time.perf_counter() - t0))
+            plan_candidates.append(res.n_candidates if mppi is None else cfg.mppi.n_samples)
             next_plan += cfg.plan_period_s
             if not snapshot and goal_i >= len(waypoints) // 2 and om is not None:
                 snapshot = {"time_s": t, "eta_n": eta, "goal_n": goal, "image": image, "map": om, "plan": res}
@@ -302,6 +307,7 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
         command=np.array(rec_cmd).reshape(-1, 2),
         switch_times_s=switches,
         plan_ms=plan_ms,
+        plan_candidates=plan_candidates,
         collisions=len(collision_times),
         collision_times_s=collision_times,
         waypoints_reached=goal_i,
