@@ -257,3 +257,24 @@ def test_asvsim_mode_sensor_outputs_the_original_images():
     d = Radar(RadarCfg(mode="asvsim", range_m=1000.0)).measure(caster, BodyPose.from_eta(np.zeros((1, 3))), objs)
     assert d.image.shape == (1, 900, 900, 3) and d.lidar_image.shape == (1, 900, 900, 3) and d.ppi is None
     assert (d.image[0, ..., 0] == 255).sum() > 100
+
+
+def test_cosine_reflectivity_dims_grazing_surfaces():
+    # a wall facing the radar (north) and a low flat slab to the south seen at grazing incidence
+    wall = box((300, -20, -15), (310, 20, 3), 0)
+    slab = box((-400, -200, -3), (-100, 200, 3), 1)  # top at 3 m above the water, antenna at 5 m
+    objs = [SceneObject(0, "wall", SemanticClass.QUAY_WALL), SceneObject(1, "land", SemanticClass.LAND)]
+    caster = SceneCaster(TriangleMesh.concatenate([wall, slab]))
+    pose = BodyPose.from_eta(np.zeros((1, 3)))
+    cfg = RadarCfg(range_m=600.0, image_size_px=600, clutter=QUIET, reflectivity="cosine")
+    d = Radar(cfg).measure(caster, pose, objs)
+    img = d.image[0]
+    north, south = img[:300], img[300:]
+    assert north.max() == pytest.approx(1.0, abs=0.01)  # head-on wall face: cos = 1
+    # the slab's top at grazing incidence: cos = sin(elevation) <= sin(3 deg) -> 1 + 10 log10(0.05) / 40 < 0.7
+    lit = south[south > 0]
+    assert lit.size > 0 and np.median(lit) < 0.8
+    ideal = Radar(RadarCfg(range_m=600.0, image_size_px=600, clutter=QUIET)).measure(caster, pose, objs).image[0]
+    np.testing.assert_array_equal(ideal > 0, img > 0)  # same footprint, different intensity
+    with pytest.raises(ValueError, match="reflectivity"):
+        RadarCfg(reflectivity="mirror")

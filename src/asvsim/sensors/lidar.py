@@ -80,6 +80,7 @@ class Lidar(SensorBase[LidarData]):
         objects: Sequence[SceneObject],
         *,
         time_s: float = 0.0,
+        normals: bool = False,
     ) -> LidarData:
         """Cast one revolution for every vessel and store it as `data`.
 
@@ -88,11 +89,14 @@ class Lidar(SensorBase[LidarData]):
             pose: the N carrying bodies.
             objects: the objects the meshes' `object_index` refers to.
             time_s: simulation time, seconds.
+            normals: also fill `LidarData.normals_n` (surface normals of the hits).
         """
         cfg = self.cfg
         origins, dirs, p_ns, r_ns = self.rays_n(pose)
         n, r = dirs.shape[:2]
-        hits = caster.cast(origins.reshape(-1, 3), dirs.reshape(-1, 3), cfg.range_m, water=cfg.water_returns)
+        hits = caster.cast(
+            origins.reshape(-1, 3), dirs.reshape(-1, 3), cfg.range_m, water=cfg.water_returns, normals=normals
+        )
         dist = hits.distance.reshape(n, r)
         if cfg.generate_noise and cfg.min_noise_std_m > 0:
             hit = np.isfinite(dist)
@@ -130,5 +134,6 @@ class Lidar(SensorBase[LidarData]):
             p_bs_b=np.asarray(cfg.mount.p_bs_b, float),
             q_bs=cfg.mount.q_bs,
             object_names=names,
+            normals_n=None if hits.normal_n is None else hits.normal_n.reshape(n, r, 3),
         )
         return self._data

@@ -55,6 +55,8 @@ class LidarData:
         p_bs_b: (3,) sensor origin relative to the body, metres.
         q_bs: (4,) sensor orientation relative to the body (w, x, y, z).
         object_names: names of the objects `object_index` refers to.
+        normals_n: (N, R, 3) unit outward surface normals of the hits, world NED (0 on a miss), or
+            None when not requested.
     """
 
     time_s: float
@@ -71,6 +73,7 @@ class LidarData:
     p_bs_b: np.ndarray
     q_bs: np.ndarray
     object_names: tuple[str, ...]
+    normals_n: np.ndarray | None = None
 
     @property
     def hit(self) -> np.ndarray:

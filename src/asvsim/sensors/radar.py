@@ -85,6 +85,7 @@ class RadarRenderer:
         antenna_height_m: float = 5.0,
         display_heading_rad: float = 0.0,
         clutter: ClutterCfg | None = None,
+        intensity: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         """(ppi display (n_r, n_az), Cartesian image (G, G), echo power (n_r, n_az) or None).
 
@@ -94,6 +95,7 @@ class RadarRenderer:
             antenna_height_m: antenna height above the water, metres (grazing angle).
             display_heading_rad: world heading of the display's up axis (for the wind direction).
             clutter: clutter / noise settings for this frame (default `cfg.clutter`).
+            intensity: (P,) display value of each reflector in [0, 1] (default 1: ideal reflectors).
         """
         cfg = self.cfg
         targets, raw = render_polar(
@@ -103,6 +105,7 @@ class RadarRenderer:
             n_azimuth=self.n_azimuth,
             beamwidth_rad=cfg.horizontal_beamwidth_rad,
             pulse_length_s=cfg.pulse_length_s,
+            intensity=intensity,
         )
         cl = cfg.clutter if clutter is None else clutter
         power = None
@@ -235,7 +238,8 @@ class Radar(SensorBase[RadarData]):
         simulator's disturbances).
         """
         cfg = self.cfg
-        scan = self.scanner.measure(caster, pose, objects, time_s=time_s)
+        cosine = cfg.reflectivity == "cosine"
+        scan = self.scanner.measure(caster, pose, objects, time_s=time_s, normals=cosine)
         keep = scan.hit & (scan.object_index != WATER_INDEX) & (scan.ranges_m >= cfg.min_range_m)
         cl = replace(
             cfg.clutter,
@@ -259,12 +263,20 @@ class Radar(SensorBase[RadarData]):
             up_heading = 0.0 if cfg.orientation == "north_up" else heading
             c, s = math.cos(up_heading), math.sin(up_heading)
             uv = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
+            intensity = None
+            if cosine:
+                ray = pts_n - scan.p_ns_n[i]
+                ray /= np.linalg.norm(ray, axis=1, keepdims=True)
+                cos_inc = np.abs(np.einsum("ij,ij->i", scan.normals_n[i][keep[i]], ray))
+                # a dim reflector still shadows: keep it above 0
+                intensity = np.clip(1.0 + 10.0 * np.log10(np.maximum(cos_inc, 1e-12)) / cfg.dynamic_range_db, 1e-3, 1.0)
             ppi, img, power = self.renderer.render(
                 uv,
                 rng=self.rng,
                 antenna_height_m=max(-float(scan.p_ns_n[i, 2]), 0.0),
                 display_heading_rad=up_heading,
                 clutter=cl,
+                intensity=intensity,
             )
             images.append(img)
             ppis.append(ppi)

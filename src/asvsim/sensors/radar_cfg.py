@@ -93,6 +93,10 @@ class RadarCfg:
         image_size_px: G, the Cartesian image is G x G pixels, 2 range_m wide.
         n_range_bins: PPI range bins (None: G // 2); n_azimuth_bins: PPI azimuth bins.
         orientation: "north_up" (display up = north) or "head_up" (up = antenna x axis).
+        reflectivity: "ideal" (every reflector shows at full intensity, the paper's binary PSF) or
+            "cosine" (echo power proportional to the cosine of the incidence angle, shown
+            log-compressed: 1 + 10 log10(cos) / dynamic_range_db; flat land and decks seen at grazing
+            incidence appear dimmer than walls facing the radar).
         display_threshold_db: echo power above mean noise that shows as 0 on the display, dB.
         dynamic_range_db: power span from display 0 to display 1 (saturation), dB.
         detection_threshold: image value a pixel needs to belong to a detection (0..1].
@@ -120,6 +124,7 @@ class RadarCfg:
     n_range_bins: int | None = None
     n_azimuth_bins: int = 2048
     orientation: Literal["north_up", "head_up"] = "north_up"
+    reflectivity: Literal["ideal", "cosine"] = "ideal"
     display_threshold_db: float = 6.0
     dynamic_range_db: float = 40.0
     detection_threshold: float = 0.5
@@ -138,6 +143,8 @@ class RadarCfg:
 
         if self.mode not in ("paper", "asvsim"):
             err.append(f"mode must be 'paper' or 'asvsim', got {self.mode!r}")
+        if self.reflectivity not in ("ideal", "cosine"):
+            err.append(f"reflectivity must be 'ideal' or 'cosine', got {self.reflectivity!r}")
         if self.orientation not in ("north_up", "head_up"):
             err.append(f"orientation must be 'north_up' or 'head_up', got {self.orientation!r}")
         for nm in (
