@@ -2,6 +2,8 @@
 
     asvsim run lake --duration 60 --thrust 0.8 --angle 0.5 --out traj.csv --json
     asvsim run path/to/scenario.toml --seed 3 --mode asvsim --sample 0.5
+    asvsim run port --settings settings.json --duration 30
+
 
 SCENARIO is a bundled name (lake, port, canal, pcg_port), a scenario file, or a planning example
 (channel-dwa, channel-mppi: see `asvsim.planning.examples`). `--thrust`/`--angle`
@@ -9,6 +11,10 @@ are normalised commands applied to every thruster of every vessel (thrust s, ang
 0.5 straight). The CSV has one row per vessel every `--sample` seconds: t_s, vessel, x_n_m, y_n_m,
 psi_rad, u_mps, v_mps, r_radps, collided, object. The summary (text or `--json`) gives final poses,
 collisions, the geometry hash and the speed (simulated seconds per wall-clock second).
+
+With `--settings FILE` an AirSim settings.json (SimMode "Vessel") supplies the vessels, their
+start poses (NED metres from the scenario's start) and sensors, exactly as `asvsim serve` reads
+it; SCENARIO then only supplies the world.
 """
 
 from __future__ import annotations
@@ -40,10 +46,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--sample", type=float, default=1.0, help="trajectory sample period, s (default 1)")
     p.add_argument("--out", metavar="FILE.csv", help="write the trajectory CSV here")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--settings", metavar="SETTINGS.json", help="AirSim settings.json for vessels and sensors")
     from asvsim.planning.examples import add_arguments as add_planning_arguments
 
     add_planning_arguments(p)
     p.set_defaults(func=run)
+
+
+def _simulator(args: argparse.Namespace) -> Simulator:
+    """The scenario's Simulator, or with `--settings` the one `asvsim serve` builds (lockstep clock)."""
+    if not args.settings:
+        return Simulator.from_scenario(args.scenario, seed=args.seed, mode=args.mode, physics_dt=args.dt)
+    from asvsim.rpc.service import ServeConfig, VesselService
+    from asvsim.rpc.settings import load_settings
+
+    cfg = ServeConfig(
+        settings=load_settings(args.settings), scenario=args.scenario, clock="lockstep", physics_dt=args.dt,
+        mode=args.mode or "paper", seed=0 if args.seed is None else args.seed,
+    )  # fmt: skip
+    return VesselService(cfg).sim
 
 
 def run(args: argparse.Namespace) -> int:
@@ -56,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         raise ValueError(f"--duration: must be > 0 s, got {args.duration}")
     if not (math.isfinite(args.sample) and args.sample > 0):
         raise ValueError(f"--sample: must be > 0 s, got {args.sample}")
-    sim = Simulator.from_scenario(args.scenario, seed=args.seed, mode=args.mode, physics_dt=args.dt)
+    sim = _simulator(args)
     for name in sim.vessel_names:
         sim.set_controls(name, args.thrust, args.angle)
     every = max(1, int(round(args.sample / sim.physics_dt)))

@@ -1,6 +1,7 @@
 """`asvsim scenario`: check and list scenario files.
 
 asvsim scenario validate FILE_OR_NAME [--json]   # exit 0 and a summary, or 2 and the field error
+asvsim scenario validate settings.json           # an AirSim settings.json (SimMode "Vessel")
 asvsim scenario list                             # the bundled scenarios
 """
 
@@ -28,6 +29,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def validate(args: argparse.Namespace) -> int:
     """Load the scenario (world built, vessels and traffic checked); errors name the field."""
+    if str(args.file).lower().endswith(".json"):
+        return _validate_settings(args)
     sc = load_scenario(args.file)
     summary = {
         "name": sc.name,
@@ -43,6 +46,34 @@ def validate(args: argparse.Namespace) -> int:
     else:
         print(f"ok: {sc.name} ({len(sc.scene.objects)} objects, {len(sc.vessels)} vessel(s), "
               f"hash {summary['hash'][:16]})")  # fmt: skip
+    return 0
+
+
+def _validate_settings(args: argparse.Namespace) -> int:
+    """An AirSim settings.json: vehicles, their sensors and cameras; unknown keys reported."""
+    from asvsim.rpc.settings import load_settings
+
+    st = load_settings(args.file)
+    summary = {
+        "sim_mode": st.sim_mode,
+        "clock_speed": st.clock_speed,
+        "vessels": [
+            {
+                "name": v.name, "type": v.vehicle_type,
+                "sensors": [s.name for s in v.sensors if s.enabled], "cameras": [c.name for c in v.cameras],
+            }
+            for v in st.vehicles
+        ],
+        "ignored_keys": list(st.ignored_keys),
+        "unknown_keys": list(st.unknown_keys),
+    }  # fmt: skip
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        names = ", ".join(f"{v['name']} ({v['type']})" for v in summary["vessels"])
+        print(f"ok: settings {st.sim_mode}, {len(st.vehicles)} vessel(s): {names}")
+        if st.unknown_keys:
+            print(f"  unknown keys (ignored): {', '.join(st.unknown_keys)}")
     return 0
 
 
