@@ -80,3 +80,31 @@ def test_lidar_sees_a_teleported_vessel_without_a_step():
     lidar.update(sim, "ego", sim.time_s)
     assert lidar.data.labels() == ["other"]
     assert lidar.data.ranges_m[0, 0] == pytest.approx(before + 30.0, abs=0.05)
+
+
+def test_snapshot_restore_repeats_noisy_sensor_outputs():
+    """GNSS noise, IMU noise and bias walks continue bit for bit after `restore` (sensor state in the snapshot)."""
+    from asvsim.sensors import GnssCfg, ImuCfg
+
+    sim = _channel_sim()
+    gnss = Gnss(GnssCfg(position_noise=True), rng=np.random.default_rng(1))
+    imu = Imu(ImuCfg(generate_noise=True), rng=np.random.default_rng(2))
+    sim.attach_sensor("ego", gnss)
+    sim.attach_sensor("ego", imu)
+    sim.set_controls("ego", [0.8, 0.8], [0.5, 0.5])
+    sim.step(150)
+    snap = sim.snapshot()
+
+    def record() -> list[np.ndarray]:
+        out = []
+        for _ in range(5):
+            sim.step(10)
+            out += [gnss.data.p_n.copy(), imu.data.angular_velocity_b.copy(), imu.data.gyro_bias_b.copy()]
+        return out
+
+    first = record()
+    sim.restore(snap)
+    second = record()
+    assert all(np.array_equal(a, b) for a, b in zip(first, second, strict=True))
+    # the noise is real: consecutive GNSS fixes differ by more than the motion alone
+    assert not np.array_equal(first[1], first[4])

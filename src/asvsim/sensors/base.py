@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import copy
 from typing import Any, Generic, TypeVar
+
+import numpy as np
 
 DataT = TypeVar("DataT")
 
@@ -12,6 +15,8 @@ class SensorBase(Generic[DataT]):
 
     cfg: Any
     _data: DataT | None = None
+    #: Attributes that change while the sensor runs (besides `rng` and `_data`); `get_state` copies them.
+    _state_attrs: tuple[str, ...] = ()
 
     @property
     def name(self) -> str:
@@ -31,3 +36,19 @@ class SensorBase(Generic[DataT]):
     def reset(self) -> None:
         """Forget the last output."""
         self._data = None
+
+    def get_state(self) -> dict[str, Any]:
+        """Copy of everything that changes while the sensor runs (the generator's state included)."""
+        state = {k: copy.deepcopy(getattr(self, k)) for k in ("_data", *self._state_attrs) if hasattr(self, k)}
+        rng = getattr(self, "rng", None)
+        if isinstance(rng, np.random.Generator):
+            state["rng"] = copy.deepcopy(rng.bit_generator.state)
+        return state
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        """Return to a `get_state` copy; the sensor then repeats its outputs exactly."""
+        for k, v in state.items():
+            if k == "rng":
+                self.rng.bit_generator.state = copy.deepcopy(v)
+            else:
+                setattr(self, k, copy.deepcopy(v))

@@ -72,6 +72,8 @@ class Gnss(SensorBase[GnssData]):
     Simulator) at least every `update_period_s`; `data` is the report that is due (latency applied).
     """
 
+    _state_attrs = ("_t0", "_next_sample", "_line")
+
     def __init__(self, cfg: GnssCfg | None = None, *, rng: np.random.Generator | None = None) -> None:
         self.cfg = cfg if cfg is not None else GnssCfg()
         if self.cfg.position_noise and rng is None:

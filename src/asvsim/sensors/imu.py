@@ -48,6 +48,8 @@ class Imu(SensorBase[ImuData]):
         rng: generator for the noise (required when `cfg.generate_noise`).
     """
 
+    _state_attrs = ("_gyro_bias", "_accel_bias", "_last_t")
+
     def __init__(self, cfg: ImuCfg | None = None, *, rng: np.random.Generator | None = None) -> None:
         self.cfg = cfg if cfg is not None else ImuCfg()
         if self.cfg.generate_noise and rng is None:

@@ -168,6 +168,7 @@ class SimSnapshot:
     rng_state: dict
     sensor_due: dict[tuple[str, str], float]
     npc: tuple[tuple[str, np.ndarray, np.ndarray, np.ndarray], ...] = ()
+    sensors: dict[tuple[str, str], Any] = field(default_factory=dict)
 
 
 class Simulator:
@@ -747,6 +748,12 @@ class Simulator:
             dict(self._dist), dict(self._collisions), self._traffic,
             copy.deepcopy(self._rng.bit_generator.state), dict(self._sensor_due),
             tuple((vt, g[0].copy(), g[1].copy(), g[2].copy()) for vt, g in self._npcs.items()),
+            {
+                (v, n): sensor.get_state()
+                for v in self._order
+                for n, sensor in self._sensors[v].items()
+                if callable(getattr(sensor, "get_state", None))
+            },
         )  # fmt: skip
 
     def restore(self, snap: SimSnapshot) -> None:
@@ -769,3 +776,7 @@ class Simulator:
             self._npcs[vt][0], self._npcs[vt][1], self._npcs[vt][2] = x.copy(), th.copy(), an.copy()
         self._rng.bit_generator.state = copy.deepcopy(snap.rng_state)
         self._sensor_due.update(snap.sensor_due)
+        for (v, n), state in snap.sensors.items():
+            sensor = self._sensors.get(v, {}).get(n)
+            if sensor is not None:
+                sensor.set_state(state)
