@@ -58,3 +58,14 @@ def test_bad_input_gives_a_clear_error(args, message) -> None:
     assert proc.returncode == 2
     assert message in proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_demo_parts_write_their_files(tmp_path) -> None:
+    run("demo", "--parts", "pcg", "--out", str(tmp_path))
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    port = json.loads((tmp_path / "pcg_port.json").read_text())
+    assert set(summary) == {"mode", "pcg", "wall_time_s"}
+    assert summary["pcg"]["hash"] == port["hash"] and len(port["goals"]) == 20
+    assert (tmp_path / "pcg_port.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    bad = run("demo", "--parts", "pcg,nope", "--out", str(tmp_path / "x"), check=False)
+    assert bad.returncode != 0 and "nope" in bad.stderr and "trials" in bad.stderr

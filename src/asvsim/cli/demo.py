@@ -1,7 +1,17 @@
 """`asvsim demo`: the default headless scenario of `make run`.
 
-For now: the manoeuvring trials of every registered vessel (speed, turning circle to starboard
-and port, zig-zag 10/10), their track plots (PNG) and one JSON summary under --out.
+One pass through what asvsim does, everything written under --out:
+
+1. virtual sea trials of every registered vessel (speed, turning circles to both sides, zig-zag
+   10/10): `trials.json` and `VESSEL_{speed,turning_circle,zigzag}.png`;
+2. a procedurally generated port channel (seed 3, 20 segments): `pcg_port.png`, `pcg_port.json`;
+3. the paper's channel experiment: DWA on the radar obstacle map, MilliAmpere, 11 waypoints, in
+   the Simulator: `channel_dwa/` (trajectory, radar image, cross-track/heading errors, summary);
+4. a small labelled camera dataset in the port (RGB / depth / segmentation, COCO + YOLO labels,
+   LiDAR, radar): `dataset/` (skipped with a note when no OpenGL 3.3 context can be made);
+5. the shipped RL checkpoint on one held-out port world, when a checkpoint is bundled: `rl_eval.json`.
+
+`summary.json` gathers the headline numbers of each part and the wall time it took.
 """
 
 from __future__ import annotations
@@ -9,45 +19,143 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 
-def _demo(args: argparse.Namespace) -> int:
+def _trials(out: Path, mode: str) -> dict[str, Any]:
     from asvsim import __version__
     from asvsim.trials import plot_tracks, speed_trial, turning_circle, zigzag
     from asvsim.vessels import get_vessel, list_vessels
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    summary: dict = {"asvsim_version": __version__, "mode": args.mode, "vessels": {}}
-    start = time.perf_counter()
+    summary: dict[str, Any] = {"asvsim_version": __version__, "mode": mode, "vessels": {}}
     for name in list_vessels():
         params = get_vessel(name)
         rudder = 35.0 if params.model == "mariner" else 20.0
-        speed, speed_track = speed_trial(name, 1.0, args.mode)
-        stbd, stbd_track = turning_circle(name, rudder, args.mode)
-        port, port_track = turning_circle(name, -rudder, args.mode)
-        zz, zz_track = zigzag(name, 10.0, args.mode)
-        summary["vessels"][name] = {"speed": speed, f"turning_circle_{rudder:+g}": stbd,
-                                    f"turning_circle_{-rudder:+g}": port, "zigzag_10": zz}
-        plot_tracks({"speed": speed_track}, out / f"{name}_speed.png", f"{params.display_name}: speed trial", speed)
-        plot_tracks({f"helm {rudder:+g}": stbd_track, f"helm {-rudder:+g}": port_track},
-                    out / f"{name}_turning_circle.png", f"{params.display_name}: turning circles", stbd)
-        plot_tracks({"zig-zag 10/10": zz_track}, out / f"{name}_zigzag.png", f"{params.display_name}: zig-zag", zz)
-        print(f"{params.display_name:>14}: U = {speed['steady_speed_mps']:.4f} m/s, tactical diameter "
-              f"{stbd['tactical_diameter_m']:.1f} m (helm {rudder:+g}), zig-zag overshoot "
-              f"{zz['first_overshoot_deg']:.2f} deg")
-    summary["wall_time_s"] = round(time.perf_counter() - start, 2)
+        speed, speed_track = speed_trial(name, 1.0, mode)
+        stbd, stbd_track = turning_circle(name, rudder, mode)
+        port, port_track = turning_circle(name, -rudder, mode)
+        zz, zz_track = zigzag(name, 10.0, mode)
+        summary["vessels"][name] = {
+            "speed": speed,
+            f"turning_circle_{rudder:+g}": stbd,
+            f"turning_circle_{-rudder:+g}": port,
+            "zigzag_10": zz,
+        }
+        title = params.display_name
+        plot_tracks({"speed": speed_track}, out / f"{name}_speed.png", f"{title}: speed trial", speed)
+        tracks = {f"helm {rudder:+g}": stbd_track, f"helm {-rudder:+g}": port_track}
+        plot_tracks(tracks, out / f"{name}_turning_circle.png", f"{title}: turning circles", stbd)
+        plot_tracks({"zig-zag 10/10": zz_track}, out / f"{name}_zigzag.png", f"{title}: zig-zag", zz)
+        print(
+            f"  {title:>14}: U = {speed['steady_speed_mps']:.4f} m/s, tactical diameter "
+            f"{stbd['tactical_diameter_m']:.1f} m (helm {rudder:+g}), zig-zag overshoot "
+            f"{zz['first_overshoot_deg']:.2f} deg"
+        )
     (out / "trials.json").write_text(json.dumps(summary, indent=2))
-    print(f"wrote {out}/trials.json and {3 * len(summary['vessels'])} plots in {summary['wall_time_s']} s")
+    return {name: {"steady_speed_mps": v["speed"]["steady_speed_mps"]} for name, v in summary["vessels"].items()}
+
+
+def _pcg(out: Path, mode: str) -> dict[str, Any]:
+    from asvsim.cli.pcg import plot_port
+    from asvsim.world.pcg import PortParams, generate_port
+
+    port = generate_port(PortParams(segments=20, seed=3))
+    plot_port(port, str(out / "pcg_port.png"))
+    info = port.summary()
+    (out / "pcg_port.json").write_text(json.dumps(info, indent=1))
+    print(f"  20-segment port, {info['length_m']:.0f} m long, hash {info['hash'][:12]}")
+    return {"hash": info["hash"], "length_m": info["length_m"]}
+
+
+def _channel_dwa(out: Path, mode: str) -> dict[str, Any]:
+    from asvsim.planning.experiment import ChannelRunConfig, run_channel
+    from asvsim.planning.outputs import write_outputs
+
+    summary = write_outputs(run_channel(ChannelRunConfig()), out / "channel_dwa")
+    print(
+        f"  {summary['waypoints_reached']}/{summary['waypoints']} waypoints, {summary['collisions']} collisions, "
+        f"cross-track max {summary['max_cross_track_m']:.2f} m, median plan {summary['median_plan_ms']:.2f} ms"
+    )
+    keys = ("waypoints_reached", "collisions", "max_cross_track_m", "rms_cross_track_m", "median_plan_ms")
+    return {k: summary[k] for k in keys}
+
+
+def _dataset(out: Path, mode: str) -> dict[str, Any]:
+    from asvsim.datasets.generate import DatasetConfig, generate_dataset
+
+    cfg = DatasetConfig(scenario="port", frames=4, seed=0, poses="random")
+    try:
+        manifest = generate_dataset(cfg, out / "dataset", progress_bar=False)
+    except Exception as exc:  # no GL context on this machine: say so, go on
+        if type(exc).__name__ != "RenderUnavailable":
+            raise
+        print(f"  skipped: {exc}")
+        return {"skipped": str(exc)}
+    n = len(list((out / "dataset").rglob("*.png")))
+    print(f"  {cfg.frames} frames, {n} PNG files, labels in {out / 'dataset'}")
+    return {"frames": cfg.frames, "png_files": n, "version": manifest.get("asvsim_version")}
+
+
+def _rl(out: Path, mode: str) -> dict[str, Any]:
+    import asvsim.envs
+
+    ckpts = sorted((Path(asvsim.envs.__file__).parent / "checkpoints").glob("*.zip"))
+    if not ckpts:
+        print("  skipped: no bundled checkpoint")
+        return {"skipped": "no bundled checkpoint"}
+    try:
+        from asvsim.envs.rl import evaluate_checkpoint
+    except ImportError as exc:  # the rl extra (torch, stable-baselines3) is not installed
+        print(f"  skipped: {exc}")
+        return {"skipped": str(exc)}
+
+    res = evaluate_checkpoint(ckpts[0], worlds=1, episodes=2)
+    (out / "rl_eval.json").write_text(json.dumps(res, indent=1))
+    print(f"  {ckpts[0].name}: success {res['success_rate']:.2f}, collision {res['collision_rate']:.2f} (1 world)")
+    return {k: res[k] for k in ("success_rate", "collision_rate", "timeout_rate")}
+
+
+PARTS: dict[str, tuple[str, Callable[[Path, str], dict[str, Any]]]] = {
+    "trials": ("virtual sea trials, four vessels", _trials),
+    "pcg": ("procedural port channel", _pcg),
+    "channel_dwa": ("DWA channel experiment (paper Fig. 10/11)", _channel_dwa),
+    "dataset": ("labelled camera/LiDAR/radar dataset, port", _dataset),
+    "rl": ("RL agent on a held-out port", _rl),
+}
+
+
+def _demo(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    parts = list(PARTS) if args.parts is None else args.parts.split(",")
+    unknown = [p for p in parts if p not in PARTS]
+    if unknown:
+        raise ValueError(f"--parts: unknown part(s) {', '.join(unknown)}; allowed: {', '.join(PARTS)}")
+    summary: dict[str, Any] = {"mode": args.mode}
+    start = time.perf_counter()
+    for i, name in enumerate(parts, 1):
+        title, fn = PARTS[name]
+        print(f"[{i}/{len(parts)}] {title}")
+        t0 = time.perf_counter()
+        summary[name] = fn(out, args.mode)
+        summary[name]["wall_s"] = round(time.perf_counter() - t0, 2)
+    summary["wall_time_s"] = round(time.perf_counter() - start, 2)
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    print(f"wrote {out}/summary.json in {summary['wall_time_s']} s")
     return 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add `asvsim demo`."""
-    parser = subparsers.add_parser("demo", help="run the default headless scenario (make run) into --out",
-                                   description="Manoeuvring trials of every registered vessel: plots and "
-                                   "a JSON summary under --out.")
+    parser = subparsers.add_parser(
+        "demo",
+        help="run the default headless scenario (make run) into --out",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--out", default="out", help="output folder (default out/)")
-    parser.add_argument("--mode", choices=("paper", "asvsim"), default="paper", help="physics mode")
+    parser.add_argument("--mode", choices=("paper", "asvsim"), default="paper", help="physics mode of the trials")
+    parser.add_argument("--parts", default=None, help=f"comma-separated subset of: {', '.join(PARTS)}")
     parser.set_defaults(func=_demo)
