@@ -21,6 +21,8 @@ COMMAND_MODULES = [
     "asvsim.cli.scenario",
     "asvsim.cli.dataset",
     "asvsim.cli.eval_seg",
+    "asvsim.cli.train",
+    "asvsim.cli.eval",
     "asvsim.cli.serve",
 ]
 

@@ -130,11 +130,25 @@ class PrismLidar:
                 t_in = inf).
             z0: sensor depth (NED, m; negative above the water).
         """
-        k = self.slope[None, None, None, :]
-        ta = (z_top[:, :, None, None] - z0) / k
-        tb = (z_bottom[:, :, None, None] - z0) / k
-        hit = np.maximum(t_in[..., None], ta)
-        ok = (hit <= np.minimum(t_out[..., None], tb)) & (hit <= self.max_planar) & np.isfinite(t_in[..., None])
-        r = np.where(ok, hit, np.inf).min(axis=1)  # (N, unique, C)
+        n, n_slots, u = t_in.shape
+        # Only the (env, azimuth, slot) triples whose footprint is crossed can return: gather them,
+        # sorted by (env, azimuth), clip with every channel's depth window, and min-reduce per ray.
+        tin = np.ascontiguousarray(np.swapaxes(t_in, 1, 2)).reshape(-1)  # (N * U * K,) env, azimuth, slot
+        idx = np.flatnonzero(np.isfinite(tin))
+        r = np.full((n * u, self.channels), np.inf)
+        if len(idx):
+            e = idx // (u * n_slots)
+            ray = idx // n_slots  # env * U + azimuth
+            kk = idx % n_slots
+            tout = np.swapaxes(t_out, 1, 2).reshape(-1)[idx]
+            k = self.slope[None, :]
+            ta = (z_top[e, kk][:, None] - z0) / k  # (M, C)
+            tb = (z_bottom[e, kk][:, None] - z0) / k
+            hit = np.maximum(tin[idx][:, None], ta)
+            ok = (hit <= np.minimum(tout[:, None], tb)) & (hit <= self.max_planar[None, :])
+            val = np.where(ok, hit, np.inf)
+            starts = np.flatnonzero(np.r_[True, ray[1:] != ray[:-1]])
+            r[ray[starts]] = np.minimum.reduceat(val, starts, axis=0)
+        r = r.reshape(n, u, self.channels)
         r = np.concatenate([r, r[:, :1]], axis=1)  # +180 deg repeats -180 deg
-        return r.reshape(len(r), -1)
+        return r.reshape(n, -1)

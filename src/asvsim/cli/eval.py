@@ -1,0 +1,44 @@
+"""`asvsim eval`: success and collision rates of a checkpoint on held-out PCG worlds."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def _run(args: argparse.Namespace) -> int:
+    from asvsim.envs.rl import evaluate_checkpoint, plot_curves
+
+    if args.worlds < 1 or args.episodes < 1:
+        raise ValueError(f"--worlds and --episodes must be >= 1, got {args.worlds}, {args.episodes}")
+    res = evaluate_checkpoint(
+        args.checkpoint, worlds=args.worlds, episodes=args.episodes, seed=args.seed,
+        deterministic=not args.stochastic, device=args.device,
+    )  # fmt: skip
+    if args.curves:
+        plot_curves(args.curves, Path(args.curves).with_name("curves.png"))
+    text = json.dumps(res, indent=1)
+    if args.json:
+        Path(args.json).write_text(text + "\n")
+    print(text)
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add `asvsim eval`."""
+    p = subparsers.add_parser(
+        "eval",
+        help="evaluate an RL checkpoint on held-out port worlds",
+        description="Run a checkpoint (NAME.zip with NAME.json beside it) on WORLDS held-out PCG seeds "
+        "(never used in training), EPISODES episodes each; prints success / collision / timeout rates.",
+    )
+    p.add_argument("--checkpoint", required=True, help="model .zip (its .json must sit beside it)")
+    p.add_argument("--worlds", type=int, default=25, help="held-out worlds (default 25)")
+    p.add_argument("--episodes", type=int, default=10, help="episodes per world (default 10)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the obstacle draws")
+    p.add_argument("--stochastic", action="store_true", help="sample actions instead of the mean")
+    p.add_argument("--device", default="cpu", help="torch device")
+    p.add_argument("--json", default=None, help="also write the result to this file")
+    p.add_argument("--curves", default=None, help="progress.csv of the training run: (re)draw curves.png beside it")
+    p.set_defaults(func=_run)

@@ -1,0 +1,343 @@
+"""Training and evaluation of port-navigation agents (`asvsim train`, `asvsim eval`).
+
+Recipes (`RECIPES`):
+
+* `crossq`: the paper's (Appendix B, Table 5): sb3-contrib CrossQ, learning rate 3e-4, gamma 0.99,
+  batch 256, replay buffer 5e5, learning starts 5000, train frequency 1, 2.5e6 steps, MLP 2 x 512
+  ReLU, observations normalised with running statistics; one environment.
+* `ppo`: a CPU recipe: PPO on the batched vector env (32 environments x 256 steps per update,
+  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards). The learner,
+  not the simulator, bounds the speed of CrossQ on a CPU (one gradient step per env step); PPO
+  turns the vector env's throughput into samples.
+* `sac`: SAC with the CrossQ network and batch settings (for comparison).
+
+Every recipe acts in the action Box rescaled to [-1, 1] (`asvsim.envs.sb3.to_env_action` maps the
+policy output onto the environment's Box; the checkpoint records it as `"action_scaling": "unit"`).
+
+A checkpoint is `NAME.zip` (the SB3 model) plus `NAME.json` beside it: algorithm, env id,
+observation normalisation statistics (mean, var, clip), training time and steps, and the
+evaluation once `asvsim eval` has run. No pickles.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from asvsim.envs import PORT_NAVIGATION_IDS
+from asvsim.envs.episode import eval_world_seeds
+from asvsim.envs.vector import PortNavigationVectorEnv
+
+ALGOS = ("crossq", "ppo", "sac")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Recipe:
+    """Algorithm and hyper-parameters of one training recipe."""
+
+    algo: str
+    n_envs: int
+    timesteps: int
+    kwargs: dict[str, Any] = field(default_factory=dict)
+    norm_reward: bool = False
+
+
+def _recipes() -> dict[str, Recipe]:
+    import torch
+
+    paper = {
+        "learning_rate": 3e-4, "gamma": 0.99, "batch_size": 256, "buffer_size": 500_000, "learning_starts": 5000,
+        "train_freq": 1, "policy_kwargs": {"net_arch": [512, 512], "activation_fn": torch.nn.ReLU},
+    }  # fmt: skip
+    return {
+        "crossq": Recipe(algo="crossq", n_envs=1, timesteps=2_500_000, kwargs=paper),
+        "sac": Recipe(algo="sac", n_envs=1, timesteps=2_500_000, kwargs=dict(paper)),
+        "ppo": Recipe(
+            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True,
+            kwargs={
+                "learning_rate": 3e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
+                "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "max_grad_norm": 0.5,
+                "policy_kwargs": {"net_arch": [256, 256], "activation_fn": torch.nn.ReLU, "log_std_init": -0.5},
+            },
+        ),
+    }  # fmt: skip
+
+
+def _algo_class(algo: str) -> Any:
+    if algo == "crossq":
+        from sb3_contrib import CrossQ
+
+        return CrossQ
+    if algo == "ppo":
+        from stable_baselines3 import PPO
+
+        return PPO
+    if algo == "sac":
+        from stable_baselines3 import SAC
+
+        return SAC
+    raise ValueError(f"algo: must be one of {', '.join(ALGOS)}, got {algo!r}")
+
+
+def _variant(env_id: str) -> str:
+    if env_id not in PORT_NAVIGATION_IDS:
+        raise ValueError(f"env: must be one of {', '.join(PORT_NAVIGATION_IDS)}, got {env_id!r}")
+    return PORT_NAVIGATION_IDS[env_id]
+
+
+def _norm_stats(vn: Any) -> dict[str, Any]:
+    return {
+        "mean": vn.obs_rms.mean.tolist(), "var": vn.obs_rms.var.tolist(), "count": float(vn.obs_rms.count),
+        "clip_obs": float(vn.clip_obs), "epsilon": float(vn.epsilon),
+    }  # fmt: skip
+
+
+def normalizer(meta: dict[str, Any]) -> Callable[[np.ndarray], np.ndarray]:
+    """The observation normalisation a checkpoint was trained with, as a function."""
+    s = meta["obs_norm"]
+    mean, var = np.asarray(s["mean"]), np.asarray(s["var"])
+    clip, eps = s["clip_obs"], s["epsilon"]
+    return lambda obs: np.clip((obs - mean) / np.sqrt(var + eps), -clip, clip).astype(np.float32)
+
+
+def _save(model: Any, vn: Any, path: Path, meta: dict[str, Any]) -> None:
+    model.save(str(path.with_suffix(".zip")))
+    meta = dict(meta, obs_norm=_norm_stats(vn))
+    path.with_suffix(".json").write_text(json.dumps(meta, indent=1))
+
+
+def train(
+    *,
+    recipe: str = "ppo",
+    env_id: str = "asvsim/PortNavigation-v0",
+    timesteps: int | None = None,
+    n_envs: int | None = None,
+    seed: int = 0,
+    out_dir: str | Path = "runs/port_navigation",
+    device: str = "cpu",
+    max_minutes: float = math.inf,
+    save_every_minutes: float = 5.0,
+    threads: int | None = None,
+    log: Callable[[str], None] = print,
+) -> Path:
+    """Train one agent; returns the checkpoint path (without suffix). See the module docstring.
+
+    Args:
+        threads: torch intra-op threads (None: torch's default).
+    """
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+    from asvsim.envs.sb3 import Sb3VecEnv
+
+    recipes = _recipes()
+    if recipe not in recipes:
+        raise ValueError(f"recipe: must be one of {', '.join(recipes)}, got {recipe!r}")
+    rc = recipes[recipe]
+    variant = _variant(env_id)
+    n = rc.n_envs if n_envs is None else n_envs
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise ValueError(f"n_envs: must be an integer >= 1, got {n!r}")
+    steps = rc.timesteps if timesteps is None else timesteps
+    if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
+        raise ValueError(f"timesteps: must be an integer >= 1, got {steps!r}")
+    if not max_minutes > 0:
+        raise ValueError(f"max_minutes: must be > 0, got {max_minutes!r}")
+    if threads is not None:
+        if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
+            raise ValueError(f"threads: must be an integer >= 1, got {threads!r}")
+        torch.set_num_threads(threads)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=seed))
+    vn = VecNormalize(venv, norm_obs=True, norm_reward=rc.norm_reward, clip_obs=10.0, gamma=0.99)
+    cls = _algo_class(rc.algo)
+    kwargs = dict(rc.kwargs)
+    if "n_steps" in kwargs:  # PPO: a minibatch no larger than the rollout
+        kwargs["batch_size"] = min(kwargs["batch_size"], kwargs["n_steps"] * n)
+    model = cls("MlpPolicy", vn, seed=seed, device=device, verbose=0, **kwargs)
+    ckpt = out / "model"
+    curve_path = out / "progress.csv"
+    t0 = time.time()
+    meta = {
+        "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
+        "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()}, "action_scaling": "unit",
+        "norm_reward": rc.norm_reward,
+    }  # fmt: skip
+
+    class _Log(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.f = curve_path.open("w", newline="")
+            self.w = csv.writer(self.f)
+            self.w.writerow(["timesteps", "wall_s", "return", "length", "success", "collision"])
+            self.last_save = time.time()
+            self.recent: list[tuple[float, bool]] = []
+            self.last_print = time.time()
+
+        def _on_step(self) -> bool:
+            for info in self.locals.get("infos", []):
+                ep = info.get("episode")
+                if ep is None:
+                    continue
+                row = [self.num_timesteps, round(time.time() - t0, 2), round(float(ep["r"]), 3), int(ep["l"]),
+                       int(info.get("is_success", False)), int(info.get("collision", False))]  # fmt: skip
+                self.w.writerow(row)
+                self.recent = ([*self.recent, (float(ep["r"]), bool(row[4]))])[-100:]
+            now = time.time()
+            if now - self.last_print > 60 and self.recent:
+                self.f.flush()
+                r = np.mean([x[0] for x in self.recent])
+                s = np.mean([x[1] for x in self.recent])
+                log(f"[{(now - t0) / 60:5.1f} min] steps {self.num_timesteps}  return(100) {r:8.1f}  success {s:.2f}")
+                self.last_print = now
+            if now - self.last_save > save_every_minutes * 60:
+                _save(self.model, vn, ckpt, dict(meta, timesteps=self.num_timesteps, train_wall_s=now - t0))
+                self.last_save = now
+            return (now - t0) < max_minutes * 60
+
+        def _on_training_end(self) -> None:
+            self.f.close()
+
+    model.learn(total_timesteps=steps, callback=_Log())
+    wall = time.time() - t0
+    _save(model, vn, ckpt, dict(meta, timesteps=int(model.num_timesteps), train_wall_s=wall))
+    log(f"trained {model.num_timesteps} steps in {wall / 60:.1f} min -> {ckpt}.zip")
+    plot_curves(curve_path, out / "curves.png")
+    return ckpt
+
+
+def plot_curves(csv_path: str | Path, png_path: str | Path, window: int = 100) -> None:
+    """Training curves (return and success rate, rolling mean over `window` episodes) as PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = list(csv.DictReader(Path(csv_path).open()))
+    ep = np.arange(1, len(rows) + 1)
+    ret = np.array([float(r["return"]) for r in rows])
+    suc = np.array([float(r["success"]) for r in rows])
+    col = np.array([float(r["collision"]) for r in rows])
+    k = max(1, min(window, len(rows)))
+
+    def roll(v: np.ndarray) -> np.ndarray:
+        c = np.cumsum(np.r_[0.0, v])
+        out = np.empty(len(v))
+        for i in range(len(v)):
+            lo = max(0, i + 1 - k)
+            out[i] = (c[i + 1] - c[lo]) / (i + 1 - lo)
+        return out
+
+    fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    ax[0].plot(ep, ret, color="0.8", lw=0.5)
+    ax[0].plot(ep, roll(ret), color="C0")
+    ax[0].set_ylabel("return")
+    ax[1].plot(ep, roll(suc), color="C2", label="success")
+    ax[1].plot(ep, roll(col), color="C3", label="collision")
+    ax[1].set_ylabel(f"rate (rolling {k})")
+    ax[1].set_xlabel("episode")
+    ax[1].set_ylim(0, 1)
+    ax[1].legend()
+    ax[0].set_title(f"{Path(csv_path).parent.name}: {len(rows)} episodes")
+    fig.tight_layout()
+    fig.savefig(png_path, dpi=100)
+    plt.close(fig)
+
+
+def load_checkpoint(path: str | Path, device: str = "cpu") -> tuple[Any, dict[str, Any]]:
+    """(model, metadata) of a checkpoint `NAME.zip` with its `NAME.json`."""
+    p = Path(path)
+    meta_path = p.with_suffix(".json")
+    if not p.with_suffix(".zip").exists():
+        raise FileNotFoundError(f"checkpoint: {p.with_suffix('.zip')} does not exist")
+    if not meta_path.exists():
+        raise FileNotFoundError(f"checkpoint: {meta_path} (metadata beside the model) does not exist")
+    meta = json.loads(meta_path.read_text())
+    model = _algo_class(meta["algo"]).load(str(p.with_suffix(".zip")), device=device)
+    return model, meta
+
+
+def evaluate(
+    policy: Callable[[np.ndarray], np.ndarray],
+    *,
+    env_id: str = "asvsim/PortNavigation-v0",
+    worlds: int = 25,
+    episodes: int = 10,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Success / collision / timeout rates of `policy` (batched obs -> actions) on held-out worlds.
+
+    World k is the PCG seed `EVAL_SEED_BASE + k` (never drawn in training); each world runs
+    `episodes` episodes with fresh obstacles (sub-env k seeded with seed + k).
+    """
+    if worlds < 1 or episodes < 1:
+        raise ValueError(f"worlds and episodes: must be >= 1, got {worlds}, {episodes}")
+    variant = _variant(env_id)
+    seeds = eval_world_seeds(worlds)
+    venv = PortNavigationVectorEnv(worlds, variant=variant, world_seeds=[(s,) for s in seeds])
+    obs, _ = venv.reset(seed=seed)
+    done_count = np.zeros(worlds, np.int64)
+    outcome = {"success": np.zeros(worlds), "collision": np.zeros(worlds), "timeout": np.zeros(worlds)}
+    returns: list[float] = []
+    ret = np.zeros(worlds)
+    lengths: list[int] = []
+    t0 = time.time()
+    steps = 0
+    while np.any(done_count < episodes):
+        obs, r, term, trunc, info = venv.step(policy(obs))
+        steps += 1
+        ret += r
+        for i in np.flatnonzero(term | trunc):
+            if done_count[i] < episodes:
+                fin = info["final_info"][i]
+                key = "success" if fin["is_success"] else ("collision" if fin["collision"] else "timeout")
+                outcome[key][i] += 1
+                returns.append(float(ret[i]))
+                lengths.append(int(fin["steps"]))
+                done_count[i] += 1
+            ret[i] = 0.0
+    total_eps = worlds * episodes
+    return {
+        "env_id": env_id, "worlds": worlds, "episodes_per_world": episodes, "episodes": total_eps,
+        "world_seeds": list(seeds), "seed": seed,
+        "success_rate": float(outcome["success"].sum() / total_eps),
+        "collision_rate": float(outcome["collision"].sum() / total_eps),
+        "timeout_rate": float(outcome["timeout"].sum() / total_eps),
+        "success_per_world": (outcome["success"] / episodes).tolist(),
+        "mean_return": float(np.mean(returns)), "mean_length": float(np.mean(lengths)),
+        "eval_wall_s": round(time.time() - t0, 1), "vector_steps": steps,
+    }  # fmt: skip
+
+
+def evaluate_checkpoint(
+    path: str | Path, *, worlds: int = 25, episodes: int = 10, seed: int = 0, deterministic: bool = True,
+    device: str = "cpu",
+) -> dict[str, Any]:  # fmt: skip
+    """`evaluate` a saved checkpoint on its own environment id."""
+    from asvsim.envs.config import config_for
+    from asvsim.envs.port_navigation import spaces_for
+    from asvsim.envs.sb3 import to_env_action
+
+    model, meta = load_checkpoint(path, device)
+    norm = normalizer(meta)
+    env_space = spaces_for(config_for(_variant(meta["env_id"])))[1]
+    unit = meta.get("action_scaling") == "unit"
+
+    def policy(obs: np.ndarray) -> np.ndarray:
+        act, _ = model.predict(norm(obs), deterministic=deterministic)
+        return to_env_action(env_space, act) if unit else act
+
+    res = evaluate(policy, env_id=meta["env_id"], worlds=worlds, episodes=episodes, seed=seed)
+    res.update(checkpoint=str(path), algo=meta["algo"], train_timesteps=meta.get("timesteps"),
+               train_wall_s=meta.get("train_wall_s"), deterministic=deterministic)  # fmt: skip
+    return res
