@@ -8,12 +8,12 @@ from pathlib import Path
 
 
 def _run(args: argparse.Namespace) -> int:
-    from asvsim.envs.rl import evaluate_checkpoint, plot_curves
+    from asvsim.envs.rl import default_checkpoint, evaluate_checkpoint, plot_curves
 
     if args.worlds < 1 or args.episodes < 1:
         raise ValueError(f"--worlds and --episodes must be >= 1, got {args.worlds}, {args.episodes}")
     res = evaluate_checkpoint(
-        args.checkpoint, worlds=args.worlds, episodes=args.episodes, seed=args.seed,
+        args.checkpoint or default_checkpoint(), worlds=args.worlds, episodes=args.episodes, seed=args.seed,
         deterministic=not args.stochastic, device=args.device,
     )  # fmt: skip
     if args.curves:
@@ -33,7 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Run a checkpoint (NAME.zip with NAME.json beside it) on WORLDS held-out PCG seeds "
         "(never used in training), EPISODES episodes each; prints success / collision / timeout rates.",
     )
-    p.add_argument("--checkpoint", required=True, help="model .zip (its .json must sit beside it)")
+    p.add_argument(
+        "--checkpoint", default=None, help="model .zip, its .json beside it (default: the checkpoint shipped in asvsim)"
+    )
     p.add_argument("--worlds", type=int, default=25, help="held-out worlds (default 25)")
     p.add_argument("--episodes", type=int, default=10, help="episodes per world (default 10)")
     p.add_argument("--seed", type=int, default=0, help="seed of the obstacle draws")

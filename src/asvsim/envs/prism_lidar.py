@@ -61,7 +61,8 @@ class PrismLidar:
         env: np.ndarray,
         slot: np.ndarray,
         n_slots: int,
-    ) -> tuple[np.ndarray, np.ndarray]:
+        farthest: bool = True,
+    ) -> tuple[np.ndarray, np.ndarray | None]:
         """Nearest and farthest crossing of every (env, slot, azimuth) with the given edges.
 
         Args:
@@ -69,15 +70,21 @@ class PrismLidar:
             p_n, q_n: (E, 2) edge end points. env: (E,) environment of each edge.
             slot: (E,) object slot of each edge (0..n_slots-1).
 
+            farthest: also compute t_max (False: None is returned in its place).
+
         Returns:
             (t_min, t_max): (N, n_slots, unique azimuths) planar distances, m (inf / -inf: none).
         """
         n = len(origin_n)
         u = self.unique
         t_min = np.full(n * n_slots * u, np.inf)
-        t_max = np.full(n * n_slots * u, -np.inf)
+        t_max = np.full(n * n_slots * u, -np.inf) if farthest else None
+
+        def shaped() -> tuple[np.ndarray, np.ndarray | None]:
+            return t_min.reshape(n, n_slots, u), None if t_max is None else t_max.reshape(n, n_slots, u)
+
         if len(p_n) == 0:
-            return t_min.reshape(n, n_slots, u), t_max.reshape(n, n_slots, u)
+            return shaped()
         o = origin_n[env]
         a = p_n - o
         b = q_n - o
@@ -92,7 +99,7 @@ class PrismLidar:
         counts = np.maximum(i_hi - i_lo + 1, 0)
         total = int(counts.sum())
         if total == 0:
-            return t_min.reshape(n, n_slots, u), t_max.reshape(n, n_slots, u)
+            return shaped()
         edge = np.repeat(np.arange(len(p_n)), counts)
         first = np.repeat(np.cumsum(counts) - counts, counts)
         ray = (i_lo[edge] + (np.arange(total) - first)) % u
@@ -110,8 +117,9 @@ class PrismLidar:
         ok = (np.abs(den) > 1e-15) & (t > 0) & (sp >= -_EPS_S) & (sp <= 1 + _EPS_S)
         flat = (e_env * n_slots + slot[edge]) * u + ray
         np.minimum.at(t_min, flat[ok], t[ok])
-        np.maximum.at(t_max, flat[ok], t[ok])
-        return t_min.reshape(n, n_slots, u), t_max.reshape(n, n_slots, u)
+        if t_max is not None:
+            np.maximum.at(t_max, flat[ok], t[ok])
+        return shaped()
 
     def planar_ranges(
         self,
@@ -152,3 +160,35 @@ class PrismLidar:
         r = r.reshape(n, u, self.channels)
         r = np.concatenate([r, r[:, :1]], axis=1)  # +180 deg repeats -180 deg
         return r.reshape(n, -1)
+
+    def planar_min_ranges(
+        self,
+        t_in: np.ndarray,
+        t_out: np.ndarray,
+        z_top: np.ndarray,
+        z_bottom: np.ndarray,
+        z0: float,
+    ) -> np.ndarray:
+        """Nearest planar range over the channels of every azimuth (N, measurements), m (inf: no return).
+
+        Equals `planar_ranges(...)` reshaped (N, measurements, channels) and min-reduced over the
+        channels (what sector min-pooling needs), faster: for an object whose top is above the
+        sensor every channel enters at the footprint (`t_in`), so one threshold per object (the
+        farthest distance at which some channel is still above its bottom and within range)
+        decides all channels at once; only objects lower than the sensor are clipped per channel.
+        """
+        k = self.slope[None, None, :]
+        tall = z_top <= z0  # (N, K): every channel meets the prism at its footprint
+        tb = (z_bottom[:, :, None] - z0) / k  # (N, K, C) planar distance at which each ray passes below
+        reach = np.where(tall, np.max(np.minimum(tb, self.max_planar[None, None, :]), axis=2), -np.inf)
+        r = np.where(t_in <= reach[:, :, None], t_in, np.inf).min(axis=1)  # (N, U)
+        low = np.argwhere(~tall & np.any(np.isfinite(t_in), axis=2))  # (L, 2) env, slot
+        if len(low):
+            e, s = low[:, 0], low[:, 1]
+            ta = (z_top[e, s][:, None] - z0) / self.slope[None, :]  # (L, C)
+            ti, to = t_in[e, s][..., None], t_out[e, s][..., None]  # (L, U, 1)
+            hit = np.maximum(ti, ta[:, None, :])
+            ok = (hit <= np.minimum(to, tb[e, s][:, None, :])) & (hit <= self.max_planar)
+            best = np.where(ok, hit, np.inf).min(axis=2)  # (L, U)
+            np.minimum.at(r, e, best)
+        return np.concatenate([r, r[:, :1]], axis=1)  # +180 deg repeats -180 deg

@@ -254,6 +254,18 @@ def plot_curves(csv_path: str | Path, png_path: str | Path, window: int = 100) -
     plt.close(fig)
 
 
+#: folder of the checkpoints shipped with the package.
+CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
+
+
+def default_checkpoint() -> Path:
+    """The shipped checkpoint `asvsim eval` uses without --checkpoint (the first `*.zip`, by name)."""
+    found = sorted(CHECKPOINT_DIR.glob("*.zip"))
+    if not found:
+        raise FileNotFoundError(f"checkpoint: none given and none shipped in {CHECKPOINT_DIR}")
+    return found[0]
+
+
 def load_checkpoint(path: str | Path, device: str = "cpu") -> tuple[Any, dict[str, Any]]:
     """(model, metadata) of a checkpoint `NAME.zip` with its `NAME.json`."""
     p = Path(path)

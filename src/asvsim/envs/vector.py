@@ -134,6 +134,7 @@ class PortNavigationVectorEnv(VectorEnv):
         lc = lidar_cfg(cfg)
         az, el = ray_angles_rad(lc)
         self._ray_azimuth = az
+        self._scan_azimuth = az[:: lc.channels]  # one per measurement (scan order is azimuth-major)
         self._lidar = PrismLidar(lc.measurements_per_cycle, np.unique(el)[::-1], lc.range_m)
         if not np.allclose(np.unique(el)[::-1], el[: lc.channels]):
             raise ValueError("lidar: channel order must run from the top channel down")
@@ -380,13 +381,13 @@ class PortNavigationVectorEnv(VectorEnv):
         p_in = [self._static[i].p_in for i in rows]
         env_in = np.repeat(np.arange(n), [len(p) for p in p_in])
         q_in = np.concatenate([self._static[i].q_in for i in rows])
-        t_in, _ = lid.crossings(origin, psi, np.concatenate(p_in), q_in, env_in, np.zeros(len(env_in), np.int64), 1)
+        slot0 = np.zeros(len(env_in), np.int64)
+        t_in, _ = lid.crossings(origin, psi, np.concatenate(p_in), q_in, env_in, slot0, 1, farthest=False)
         p_out = [self._static[i].p_out for i in rows]
         env_out = np.repeat(np.arange(n), [len(p) for p in p_out])
         q_out = np.concatenate([self._static[i].q_out for i in rows])
-        t_out, _ = lid.crossings(
-            origin, psi, np.concatenate(p_out), q_out, env_out, np.zeros(len(env_out), np.int64), 1
-        )
+        slot0 = np.zeros(len(env_out), np.int64)
+        t_out, _ = lid.crossings(origin, psi, np.concatenate(p_out), q_out, env_out, slot0, 1, farthest=False)
         z_top = np.array([[self._static[i].z_top] for i in rows])
         z_bot = np.array([[self._static[i].z_bottom] for i in rows])
         tins, touts, ztops, zbots = [t_in], [t_out], [z_top], [z_bot]
@@ -408,11 +409,11 @@ class PortNavigationVectorEnv(VectorEnv):
             touts.append(tmax)
             ztops.append(self._tr_ztop[rows])
             zbots.append(self._tr_zbot[rows])
-        ranges = lid.planar_ranges(
+        ranges = lid.planar_min_ranges(
             np.concatenate(tins, axis=1), np.concatenate(touts, axis=1),
             np.concatenate(ztops, axis=1), np.concatenate(zbots, axis=1), self._z0,
         )  # fmt: skip
-        return pool_sectors(ranges, self._ray_azimuth, self.cfg.lidar.sectors, self.cfg.lidar.range_m)
+        return pool_sectors(ranges, self._scan_azimuth, self.cfg.lidar.sectors, self.cfg.lidar.range_m)
 
     def _observe(self, rows: np.ndarray) -> np.ndarray:
         prev, cur, nxt = waypoint_triplet(self._wps[rows], self._counts[rows], self._index[rows], self._start[rows])
