@@ -1,6 +1,6 @@
 """ASVSim's hello_vessel flow over the RPC API: connect, take control, drive, turn, reset.
 
-    python examples/rpc_hello_vessel.py [--port 41451] [--lockstep]
+python examples/rpc_hello_vessel.py [--port 41451] [--lockstep]
 """
 
 from __future__ import annotations

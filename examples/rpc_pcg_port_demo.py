@@ -34,8 +34,10 @@ def main() -> None:
     client.setDisturbanceControls("", airsim.DisturbanceControls(100.0, 0.0, 0.2, math.pi / 2))
 
     goal, left, right = client.getGoal(airsim.Vector2r(0, 0), 1)
-    print(f"goal 1 at ({goal['x_val']:.1f}, {goal['y_val']:.1f}) m, gate width "
-          f"{math.hypot(left['x_val'] - right['x_val'], left['y_val'] - right['y_val']):.1f} m")
+    print(
+        f"goal 1 at ({goal['x_val']:.1f}, {goal['y_val']:.1f}) m, gate width "
+        f"{math.hypot(left['x_val'] - right['x_val'], left['y_val'] - right['y_val']):.1f} m"
+    )
     k_p = 1.0
     for k in range(int(round(args.seconds / 0.5))):
         state = client.getVesselState()

@@ -37,9 +37,19 @@ RL_SETTINGS = {
             "HydroDynamics": {"hydrodynamics_engine": "FossenCurrent"},
             "PawnPath": "DefaultVessel",
             "Sensors": {
-                "lidar1": {"SensorType": 6, "Enabled": True, "NumberOfChannels": 1, "RotationsPerSecond": 1,
-                           "MeasurementsPerCycle": 450, "Range": 100, "Z": -3.2, "VerticalFOVUpper": -2,
-                           "VerticalFOVLower": -3, "HorizontalFOVStart": -180, "HorizontalFOVEnd": 180},
+                "lidar1": {
+                    "SensorType": 6,
+                    "Enabled": True,
+                    "NumberOfChannels": 1,
+                    "RotationsPerSecond": 1,
+                    "MeasurementsPerCycle": 450,
+                    "Range": 100,
+                    "Z": -3.2,
+                    "VerticalFOVUpper": -2,
+                    "VerticalFOVLower": -3,
+                    "HorizontalFOVStart": -180,
+                    "HorizontalFOVEnd": 180,
+                },
                 "Gps": {"SensorType": 3, "Enabled": True},
                 "Imu": {"SensorType": 2, "Enabled": True},
             },
@@ -75,8 +85,11 @@ def served_factory(open_water):
     made = []
 
     def make(settings: dict | None = None, scenario: str | Path | None = None, **kwargs) -> Served:
-        cfg = ServeConfig(settings=parse_settings(json.dumps(settings or RL_SETTINGS)),
-                          scenario=scenario or open_water, **({"clock": "lockstep"} | kwargs))
+        cfg = ServeConfig(
+            settings=parse_settings(json.dumps(settings or RL_SETTINGS)),
+            scenario=scenario or open_water,
+            **({"clock": "lockstep"} | kwargs),
+        )
         s = Served(cfg)
         made.append(s)
         return s

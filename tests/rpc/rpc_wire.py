@@ -27,7 +27,7 @@ def _read(b: bytes, i: int):
         return _arr(b, i, t & 0x0F)
     if 0xA0 <= t <= 0xBF:
         n = t & 0x1F
-        return ("str", b[i:i + n].decode()), i + n
+        return ("str", b[i : i + n].decode()), i + n
     if t >= 0xE0:
         return ("int", t - 0x100), i
     simple = {0xC0: ("nil", None), 0xC2: ("bool", False), 0xC3: ("bool", True)}
@@ -35,30 +35,30 @@ def _read(b: bytes, i: int):
         return simple[t], i
     if t in (0xC4, 0xC5, 0xC6):
         w = {0xC4: 1, 0xC5: 2, 0xC6: 4}[t]
-        n = int.from_bytes(b[i:i + w], "big")
+        n = int.from_bytes(b[i : i + w], "big")
         i += w
-        return ("bin", bytes(b[i:i + n])), i + n
+        return ("bin", bytes(b[i : i + n])), i + n
     if t == 0xCA:
-        return ("f32", struct.unpack(">f", b[i:i + 4])[0]), i + 4
+        return ("f32", struct.unpack(">f", b[i : i + 4])[0]), i + 4
     if t == 0xCB:
-        return ("f64", struct.unpack(">d", b[i:i + 8])[0]), i + 8
+        return ("f64", struct.unpack(">d", b[i : i + 8])[0]), i + 8
     if 0xCC <= t <= 0xCF:
         w = 1 << (t - 0xCC)
-        return ("uint", int.from_bytes(b[i:i + w], "big")), i + w
+        return ("uint", int.from_bytes(b[i : i + w], "big")), i + w
     if 0xD0 <= t <= 0xD3:
         w = 1 << (t - 0xD0)
-        return ("int", int.from_bytes(b[i:i + w], "big", signed=True)), i + w
+        return ("int", int.from_bytes(b[i : i + w], "big", signed=True)), i + w
     if t in (0xD9, 0xDA, 0xDB):
         w = {0xD9: 1, 0xDA: 2, 0xDB: 4}[t]
-        n = int.from_bytes(b[i:i + w], "big")
+        n = int.from_bytes(b[i : i + w], "big")
         i += w
-        return ("str", b[i:i + n].decode()), i + n
+        return ("str", b[i : i + n].decode()), i + n
     if t in (0xDC, 0xDD):
         w = 2 if t == 0xDC else 4
-        return _arr(b, i + w, int.from_bytes(b[i:i + w], "big"))
+        return _arr(b, i + w, int.from_bytes(b[i : i + w], "big"))
     if t in (0xDE, 0xDF):
         w = 2 if t == 0xDE else 4
-        return _map(b, i + w, int.from_bytes(b[i:i + w], "big"))
+        return _map(b, i + w, int.from_bytes(b[i : i + w], "big"))
     raise ValueError(f"unsupported msgpack byte 0x{t:02x}")
 
 

@@ -40,9 +40,13 @@ def test_base_methods_of_the_published_client(served, published, capsys):
     assert imu.linear_acceleration.z_val == pytest.approx(-9.80665, abs=1e-3)
     info = c.simGetCollisionInfo("Drone1")
     assert info.has_collided is False and info.object_id == -1
-    responses = c.simGetImages([cosysairsim.ImageRequest("0", cosysairsim.ImageType.Scene, False, False),
-                                cosysairsim.ImageRequest("4", cosysairsim.ImageType.DepthPlanar, True, False)],
-                               "Drone1")
+    responses = c.simGetImages(
+        [
+            cosysairsim.ImageRequest("0", cosysairsim.ImageType.Scene, False, False),
+            cosysairsim.ImageRequest("4", cosysairsim.ImageType.DepthPlanar, True, False),
+        ],
+        "Drone1",
+    )
     rgb, depth = responses
     assert isinstance(rgb.image_data_uint8, bytes)
     assert len(rgb.image_data_uint8) == rgb.width * rgb.height * 3 == 64 * 48 * 3

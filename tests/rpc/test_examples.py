@@ -13,18 +13,28 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 def run_example(name: str, port: int, *args: str) -> str:
-    out = subprocess.run([sys.executable, str(EXAMPLES / name), "--port", str(port), "--lockstep", *args],
-                         capture_output=True, text=True, timeout=240)
+    out = subprocess.run(
+        [sys.executable, str(EXAMPLES / name), "--port", str(port), "--lockstep", *args],
+        capture_output=True,
+        text=True,
+        timeout=240,
+    )
     assert out.returncode == 0, out.stderr
     return out.stdout
 
 
 DEFAULT_LIKE = {
     "SimMode": "Vessel",
-    "Vehicles": {"MilliAmpere": {"VehicleType": "MilliAmpere", "HydroDynamics": {"hydrodynamics_engine": ""},
-                                 "Sensors": {"Gps": {"SensorType": 3, "Enabled": True},
-                                             "Lidar1": {"SensorType": 6, "Enabled": True,
-                                                        "NumberOfChannels": 1, "MeasurementsPerCycle": 90}}}},
+    "Vehicles": {
+        "MilliAmpere": {
+            "VehicleType": "MilliAmpere",
+            "HydroDynamics": {"hydrodynamics_engine": ""},
+            "Sensors": {
+                "Gps": {"SensorType": 3, "Enabled": True},
+                "Lidar1": {"SensorType": 6, "Enabled": True, "NumberOfChannels": 1, "MeasurementsPerCycle": 90},
+            },
+        }
+    },
 }
 
 

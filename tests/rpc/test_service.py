@@ -13,12 +13,15 @@ import msgpack
 import numpy as np
 import pytest
 from rpc_wire import field, keys, typed
+from state_diff import state_diff
 
 import asvsim.client as airsim
 from asvsim.rpc import protocol
 
-UNKNOWN_VEHICLE = ("Vehicle API for 'Nope' is not available. This could either because this is "
-                   "simulation-only API or this vehicle does not exist")
+UNKNOWN_VEHICLE = (
+    "Vehicle API for 'Nope' is not available. This could either because this is "
+    "simulation-only API or this vehicle does not exist"
+)
 
 
 def client_for(served) -> airsim.VesselClient:
@@ -63,8 +66,14 @@ def test_vessel_state_wire_dump_matches_the_struct_table(served):
     assert field(state, "speed")[0] == "f32"
     assert field(state, "timestamp")[0] == "uint" and field(state, "timestamp")[1] > 1_600_000_000 * 10**9
     kin = field(state, "kinematics_estimated")
-    assert keys(kin) == ["position", "orientation", "linear_velocity", "angular_velocity", "linear_acceleration",
-                         "angular_acceleration"]
+    assert keys(kin) == [
+        "position",
+        "orientation",
+        "linear_velocity",
+        "angular_velocity",
+        "linear_acceleration",
+        "angular_acceleration",
+    ]
     assert keys(field(kin, "orientation")) == ["w_val", "x_val", "y_val", "z_val"]
     assert all(v[0] == "f32" for _, v in field(kin, "position"))
 
@@ -132,7 +141,9 @@ def test_disturbance_current_moves_the_vessel_east(served):
 def test_bad_requests_answer_errors_and_change_nothing(served):
     c = client_for(served)
     c.setVesselControls("", airsim.VesselControls(0.3, 0.5))
-    before = served.service.sim.snapshot()
+    c.simAddObstacle(airsim.Pose(airsim.Vector3r(5000, 0, 0), airsim.Quaternionr()), 50, "boat")
+    before = served.service.state_snapshot()
+    nan_q = airsim.Quaternionr(math.nan, 0, 0, 0)
     cases = [
         (lambda: c.getVesselState("Nope"), UNKNOWN_VEHICLE),
         (lambda: c.setVesselControls("Nope", airsim.VesselControls(1, 0.5)), UNKNOWN_VEHICLE),
@@ -147,11 +158,58 @@ def test_bad_requests_answer_errors_and_change_nothing(served):
         (lambda: c.getImuData("x"), "No IMU with name x exist on vehicle"),
         (lambda: c.getBarometerData(), "No barometer with name  exist on vehicle"),
         (lambda: c.simContinueForTime(-1.0), "seconds must be a finite number"),
-        (lambda: c.client.call("simSetVehiclePose", airsim.Pose(), "yes", ""),
-         "std::bad_cast: ignore_collision must be a bool"),
+        (
+            lambda: c.client.call("simSetVehiclePose", airsim.Pose(), "yes", ""),
+            "std::bad_cast: ignore_collision must be a bool",
+        ),
         (lambda: c.simListSceneObjects("("), "not a valid regular expression"),
         (lambda: c.generatePortTerrain("port", 1, 0), "length (number of segments) must be in"),
         (lambda: c.client.call("moveByVelocityAsync", 1, 2, 3, 4), "could not find function"),
+        # range limits; the obstacle at the origin would draw a random position first
+        (
+            lambda: c.simAddObstacle(airsim.Pose(airsim.Vector3r(0, 0, 0), nan_q), 0, "buoy"),
+            "pose.orientation must be finite",
+        ),
+        (
+            lambda: c.simAddObstacle(airsim.Pose(airsim.Vector3r(1e9, 0, 0), airsim.Quaternionr()), 0, "buoy"),
+            "pose.position must be within +-1e+08 cm",
+        ),
+        (lambda: c.simAddObstacle(airsim.Pose(), 1e6, "boat"), "speed must be in [-100000, 100000] cm/s"),
+        (
+            lambda: c.simSetVehiclePose(airsim.Pose(airsim.Vector3r(2e6, 0, 0), airsim.Quaternionr()), True),
+            "pose.position must be within +-1e+06 m",
+        ),
+        (
+            lambda: c.simSetObjectPose("NPCSpawn_0", airsim.Pose(airsim.Vector3r(0, 0, 0), nan_q)),
+            "pose.orientation must be finite",
+        ),
+        (
+            lambda: c.simSetObjectPose("Drone1", airsim.Pose(airsim.Vector3r(math.inf, 0, 0), airsim.Quaternionr())),
+            "pose.position must be finite",
+        ),
+        (
+            lambda: c.setDisturbanceControls("", airsim.DisturbanceControls(2e7, 0, 0, 0)),
+            "controls.wind_force must be in [-1e+07, 1e+07] N",
+        ),
+        (
+            lambda: c.setDisturbanceControls("", airsim.DisturbanceControls(0, 0, 25.0, 0)),
+            "controls.current_velocity must be in [-20, 20] m/s",
+        ),
+        (
+            lambda: c.setDisturbanceControls("", airsim.DisturbanceControls(0, math.nan, 0, 0)),
+            "controls.wind_angle must be a finite number",
+        ),
+        (lambda: c.simSetWind(airsim.Vector3r(0, 101, 0)), "wind must be finite with a speed <= 100 m/s"),
+        (lambda: c.simSetWind(airsim.Vector3r(math.nan, 0, 0)), "wind must be finite"),
+        (lambda: c.getLocation(airsim.Vector2r(math.nan, 0)), "initial_location must be finite"),
+        (lambda: c.getGoal(airsim.Vector2r(1e300, 0), 1), "initial_location must be finite"),
+        (lambda: c.generatePortTerrain("port", 1, 5, -30, 30, 0, 5000), "mind, maxd (segment length, cm)"),
+        (lambda: c.generatePortTerrain("port", 1, 5, 30, -30, 3000, 5000), "mina, maxa (turn per segment, deg)"),
+        (lambda: c.simGetCameraInfo("nocam"), "Camera with name nocam was not found on vehicle Drone1"),
+        (lambda: c.simGetImages([airsim.ImageRequest("0", 0)], "Nope"), UNKNOWN_VEHICLE),
+        (lambda: c.client.call("simGetImages", [{"camera_name": 4}], ""), "std::bad_cast: requests[0].camera_name"),
+        (lambda: c.simContinueForFrames(10**8), "frames must be an integer in [0, 10000000]"),
+        (lambda: c.client.call("simPause", 1), "std::bad_cast: is_paused must be a bool"),
     ]
     for call, message in cases:
         with pytest.raises(airsim.RpcError) as info:
@@ -159,11 +217,8 @@ def test_bad_requests_answer_errors_and_change_nothing(served):
             pytest.fail(f"no error for the case expecting {message!r}")
         assert message in str(info.value), (message, str(info.value))
         assert str(info.value).startswith("rpclib: ")
-    after = served.service.sim.snapshot()
-    assert after.step_count == before.step_count
-    for (x0, t0, a0), (x1, t1, a1) in zip(before.groups, after.groups, strict=True):
-        assert np.array_equal(x0, x1) and np.array_equal(t0, t1) and np.array_equal(a0, a1)
-    assert after.disturbances == before.disturbances
+    diff = state_diff(before, served.service.state_snapshot())
+    assert diff is None, diff
     assert c.ping()
 
 
@@ -269,12 +324,14 @@ def test_port_generation_and_goals(served_factory):
 
 def test_images(served):
     c = client_for(served)
-    responses = c.simGetImages([
-        airsim.ImageRequest("4", airsim.ImageType.Scene, False, False),
-        airsim.ImageRequest("4", airsim.ImageType.Segmentation, False, True),
-        airsim.ImageRequest("0", airsim.ImageType.DepthVis, True),
-        airsim.ImageRequest("nocam", airsim.ImageType.Scene),
-    ])
+    responses = c.simGetImages(
+        [
+            airsim.ImageRequest("4", airsim.ImageType.Scene, False, False),
+            airsim.ImageRequest("4", airsim.ImageType.Segmentation, False, True),
+            airsim.ImageRequest("0", airsim.ImageType.DepthVis, True),
+            airsim.ImageRequest("nocam", airsim.ImageType.Scene),
+        ]
+    )
     rgb, seg, depth, missing = responses
     assert (rgb.width, rgb.height) == (64, 48) and len(rgb.image_data_uint8) == 64 * 48 * 3
     assert isinstance(rgb.image_data_uint8, bytes) and rgb.message == ""
@@ -287,11 +344,26 @@ def test_images(served):
     assert one[:8] == b"\x89PNG\r\n\x1a\n"
     info = c.simGetCameraInfo("4")
     assert info.fov == pytest.approx(90.0)
-    wire = raw_call(served, "simGetImages", [[{"camera_name": "4", "image_type": 0, "pixels_as_float": False,
-                                               "compress": False}], ""])
+    wire = raw_call(
+        served,
+        "simGetImages",
+        [[{"camera_name": "4", "image_type": 0, "pixels_as_float": False, "compress": False}], ""],
+    )
     assert field(wire[3][0], "image_data_uint8")[0] == "bin"
     with pytest.raises(airsim.RpcError, match="at most 64 image requests"):
         c.client.call("simGetImages", [airsim.ImageRequest("4", 0)] * 65, "")
+
+
+def test_images_from_several_connections_while_the_scene_grows(served):
+    # GL contexts belong to one thread; each connection has its own, and new obstacles grow the
+    # dynamic vertex buffer: rendering must still work from every connection.
+    for k in range(3):
+        c = client_for(served)
+        for j in range(8 * k):
+            c.simAddObstacle(airsim.Pose(airsim.Vector3r(1000 + 300 * j, 300 * k, 0), airsim.Quaternionr()), 0, "x")
+        (rgb,) = c.simGetImages([airsim.ImageRequest("0", airsim.ImageType.Scene, False, False)])
+        assert rgb.message == "" and len(rgb.image_data_uint8) == 64 * 48 * 3
+        c.close()
 
 
 def test_oversized_image_requests_are_refused(served_factory):

@@ -26,11 +26,26 @@ RL_DOC = {
             "PawnPath": "DefaultVessel",
             "RC": {"RemoteControlID": 0},
             "Sensors": {
-                "lidar1": {"SensorType": 6, "Enabled": True, "NumberOfChannels": 1, "RotationsPerSecond": 1,
-                           "MeasurementsPerCycle": 450, "range": 100000, "X": 0, "Y": 0, "Z": -3.2,
-                           "Roll": 0, "Pitch": 0, "Yaw": 0, "VerticalFOVUpper": -2, "VerticalFOVLower": -3,
-                           "HorizontalFOVStart": -180, "HorizontalFOVEnd": 180, "DrawDebugPoints": False,
-                           "DataFrame": "SensorLocalFrame"},
+                "lidar1": {
+                    "SensorType": 6,
+                    "Enabled": True,
+                    "NumberOfChannels": 1,
+                    "RotationsPerSecond": 1,
+                    "MeasurementsPerCycle": 450,
+                    "range": 100000,
+                    "X": 0,
+                    "Y": 0,
+                    "Z": -3.2,
+                    "Roll": 0,
+                    "Pitch": 0,
+                    "Yaw": 0,
+                    "VerticalFOVUpper": -2,
+                    "VerticalFOVLower": -3,
+                    "HorizontalFOVStart": -180,
+                    "HorizontalFOVEnd": 180,
+                    "DrawDebugPoints": False,
+                    "DataFrame": "SensorLocalFrame",
+                },
             },
         }
     },
@@ -52,8 +67,7 @@ def test_rl_doc_settings_parse_with_the_original_meaning():
     assert "Vehicles.Drone1.RC" in s.ignored_keys
     assert lidar.block["MeasurementsPerCycle"] == 450
     assert math.isnan(v.x)  # no X: PlayerStart / scenario start
-    assert [c.name for c in v.cameras] == ["front_center", "front_right", "front_left", "bottom_center",
-                                            "back_center"]
+    assert [c.name for c in v.cameras] == ["front_center", "front_right", "front_left", "bottom_center", "back_center"]
     assert s.text == json.dumps(RL_DOC)
 
 
@@ -65,19 +79,35 @@ def test_defaults_without_vehicles_and_the_default_server_settings():
     v = d.vehicles[0]
     assert v.name == "MilliAmpere"
     assert {(x.name, x.sensor_type) for x in v.sensors} == {
-        ("Gps", SensorType.GPS), ("Imu", SensorType.IMU), ("Lidar1", SensorType.LIDAR)}
+        ("Gps", SensorType.GPS),
+        ("Imu", SensorType.IMU),
+        ("Lidar1", SensorType.LIDAR),
+    }
     assert v.sensor(SensorType.LIDAR, "Lidar1").params.measurements_per_cycle == 450
     assert len(v.cameras) == 5 and v.cameras[4].aliases == ("4",)
 
 
 def test_case_insensitive_vehicle_type_degrees_and_capture_settings():
-    text = json.dumps({
-        "SimMode": "Vessel", "ClockSpeed": 5,
-        "CameraDefaults": {"CaptureSettings": [{"ImageType": 0, "Width": 1400, "Height": 900, "FOV_Degrees": 90,
-                                                "MotionBlurAmount": 0}]},
-        "Vehicles": {"M": {"VehicleType": "mariner", "Yaw": 90, "X": 10, "Y": -5,
-                           "Cameras": {"4": {"CaptureSettings": [{"ImageType": 5, "Width": 64, "Height": 32}]}}}},
-    })
+    text = json.dumps(
+        {
+            "SimMode": "Vessel",
+            "ClockSpeed": 5,
+            "CameraDefaults": {
+                "CaptureSettings": [
+                    {"ImageType": 0, "Width": 1400, "Height": 900, "FOV_Degrees": 90, "MotionBlurAmount": 0}
+                ]
+            },
+            "Vehicles": {
+                "M": {
+                    "VehicleType": "mariner",
+                    "Yaw": 90,
+                    "X": 10,
+                    "Y": -5,
+                    "Cameras": {"4": {"CaptureSettings": [{"ImageType": 5, "Width": 64, "Height": 32}]}},
+                }
+            },
+        }
+    )
     s = parse_settings(text)
     v = s.vehicles[0]
     assert s.clock_speed == 5.0
@@ -90,24 +120,33 @@ def test_case_insensitive_vehicle_type_degrees_and_capture_settings():
     assert "CameraDefaults.CaptureSettings[0].MotionBlurAmount" in s.ignored_keys
 
 
-@pytest.mark.parametrize("patch,message", [
-    ({"SimMode": "Multirotor"}, 'SimMode must be "Vessel"'),
-    ({"ClockSpeed": 0}, r"ClockSpeed must be a finite number in \(0, 1e\+06\]"),
-    ({"ClockSpeed": "fast"}, "ClockSpeed must be a number"),
-    ({"ApiServerPort": 70000}, r"ApiServerPort must be an integer in \[0, 65535\]"),
-    ({"ClockType": "Wall"}, "ClockType must be one of"),
-    ({"Vehicles": {"V": {"VehicleType": "Tanker"}}}, "Vehicles.V.VehicleType must be one of MilliAmpere"),
-    ({"Vehicles": {"V": {"HydroDynamics": {"hydrodynamics_engine": "Fossen"}}}},
-     "hydrodynamics_engine must be one of"),
-    ({"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 6, "NumberOfChannels": 0}}}}},
-     r"Vehicles.V.Sensors.l.NumberOfChannels must be an integer in \[1, 1024\]"),
-    ({"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 42}}}}}, "SensorType must be one of 1 .barometer."),
-    ({"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 6, "Enabled": "yes"}}}}}, "Enabled must be true or false"),
-    ({"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 6, "VerticalFOVUpper": -5, "VerticalFOVLower": 5}}}}},
-     "VerticalFOVLower"),
-    ({"CameraDefaults": {"CaptureSettings": [{"Width": 100000}]}}, r"Width must be an integer in \[1, 8192\]"),
-    ({"Vehicles": []}, "Vehicles must be a JSON object"),
-])
+@pytest.mark.parametrize(
+    "patch,message",
+    [
+        ({"SimMode": "Multirotor"}, 'SimMode must be "Vessel"'),
+        ({"ClockSpeed": 0}, r"ClockSpeed must be a finite number in \(0, 1e\+06\]"),
+        ({"ClockSpeed": "fast"}, "ClockSpeed must be a number"),
+        ({"ApiServerPort": 70000}, r"ApiServerPort must be an integer in \[0, 65535\]"),
+        ({"ClockType": "Wall"}, "ClockType must be one of"),
+        ({"Vehicles": {"V": {"VehicleType": "Tanker"}}}, "Vehicles.V.VehicleType must be one of MilliAmpere"),
+        (
+            {"Vehicles": {"V": {"HydroDynamics": {"hydrodynamics_engine": "Fossen"}}}},
+            "hydrodynamics_engine must be one of",
+        ),
+        (
+            {"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 6, "NumberOfChannels": 0}}}}},
+            r"Vehicles.V.Sensors.l.NumberOfChannels must be an integer in \[1, 1024\]",
+        ),
+        ({"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 42}}}}}, "SensorType must be one of 1 .barometer."),
+        ({"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 6, "Enabled": "yes"}}}}}, "Enabled must be true or false"),
+        (
+            {"Vehicles": {"V": {"Sensors": {"l": {"SensorType": 6, "VerticalFOVUpper": -5, "VerticalFOVLower": 5}}}}},
+            "VerticalFOVLower",
+        ),
+        ({"CameraDefaults": {"CaptureSettings": [{"Width": 100000}]}}, r"Width must be an integer in \[1, 8192\]"),
+        ({"Vehicles": []}, "Vehicles must be a JSON object"),
+    ],
+)
 def test_bad_values_name_the_field(patch, message):
     obj = {"SimMode": "Vessel"} | patch
     with pytest.raises(ValueError, match=message):

@@ -15,34 +15,95 @@ TABLE = [
     (structs.Vector3r(), ["x_val", "y_val", "z_val"], {"x_val": "f32", "y_val": "f32", "z_val": "f32"}),
     (structs.Quaternionr(), ["w_val", "x_val", "y_val", "z_val"], {"w_val": "f32"}),
     (structs.Pose(), ["position", "orientation"], {}),
-    (structs.GeoPoint(1.0, 2.0, 3.0), ["latitude", "longitude", "altitude"],
-     {"latitude": "f64", "longitude": "f64", "altitude": "f32"}),
-    (structs.KinematicsState(), ["position", "orientation", "linear_velocity", "angular_velocity",
-                                 "linear_acceleration", "angular_acceleration"], {}),
-    (structs.EnvironmentState(), ["position", "geo_point", "gravity", "air_pressure", "temperature",
-                                  "air_density"], {"air_pressure": "f32", "temperature": "f32", "air_density": "f32"}),
-    (structs.CollisionInfo(time_stamp=5), ["has_collided", "penetration_depth", "time_stamp", "normal",
-                                           "impact_point", "position", "object_name", "object_id"],
-     {"has_collided": "bool", "penetration_depth": "f32", "time_stamp": "uint", "object_name": "str",
-      "object_id": "int"}),
-    (structs.ImageResponse(image_data_uint8=b"\x01\x02"), [
-        "image_data_uint8", "image_data_float", "camera_position", "camera_name", "camera_orientation",
-        "time_stamp", "message", "pixels_as_float", "compress", "width", "height", "image_type",
-        "annotation_name"], {"image_data_uint8": "bin", "camera_name": "str", "time_stamp": "uint",
-                             "pixels_as_float": "bool", "width": "uint"}),
+    (
+        structs.GeoPoint(1.0, 2.0, 3.0),
+        ["latitude", "longitude", "altitude"],
+        {"latitude": "f64", "longitude": "f64", "altitude": "f32"},
+    ),
+    (
+        structs.KinematicsState(),
+        [
+            "position",
+            "orientation",
+            "linear_velocity",
+            "angular_velocity",
+            "linear_acceleration",
+            "angular_acceleration",
+        ],
+        {},
+    ),
+    (
+        structs.EnvironmentState(),
+        ["position", "geo_point", "gravity", "air_pressure", "temperature", "air_density"],
+        {"air_pressure": "f32", "temperature": "f32", "air_density": "f32"},
+    ),
+    (
+        structs.CollisionInfo(time_stamp=5),
+        [
+            "has_collided",
+            "penetration_depth",
+            "time_stamp",
+            "normal",
+            "impact_point",
+            "position",
+            "object_name",
+            "object_id",
+        ],
+        {
+            "has_collided": "bool",
+            "penetration_depth": "f32",
+            "time_stamp": "uint",
+            "object_name": "str",
+            "object_id": "int",
+        },
+    ),
+    (
+        structs.ImageResponse(image_data_uint8=b"\x01\x02"),
+        [
+            "image_data_uint8",
+            "image_data_float",
+            "camera_position",
+            "camera_name",
+            "camera_orientation",
+            "time_stamp",
+            "message",
+            "pixels_as_float",
+            "compress",
+            "width",
+            "height",
+            "image_type",
+            "annotation_name",
+        ],
+        {
+            "image_data_uint8": "bin",
+            "camera_name": "str",
+            "time_stamp": "uint",
+            "pixels_as_float": "bool",
+            "width": "uint",
+        },
+    ),
     (structs.LidarData(), ["time_stamp", "point_cloud", "groundtruth", "pose"], {"time_stamp": "uint"}),
     (structs.ImuData(), ["time_stamp", "orientation", "angular_velocity", "linear_acceleration"], {}),
-    (structs.GnssReport(), ["geo_point", "eph", "epv", "velocity", "fix_type", "time_utc"],
-     {"eph": "f32", "epv": "f32", "fix_type": "uint", "time_utc": "uint"}),
+    (
+        structs.GnssReport(),
+        ["geo_point", "eph", "epv", "velocity", "fix_type", "time_utc"],
+        {"eph": "f32", "epv": "f32", "fix_type": "uint", "time_utc": "uint"},
+    ),
     (structs.GpsData(), ["time_stamp", "gnss", "is_valid"], {"is_valid": "bool"}),
     (structs.BarometerData(), ["time_stamp", "altitude", "pressure", "qnh"], {"qnh": "f32"}),
     (structs.MagnetometerData(), ["time_stamp", "magnetic_field_body", "magnetic_field_covariance"], {}),
-    (structs.DistanceSensorData(), ["time_stamp", "distance", "min_distance", "max_distance", "relative_pose"],
-     {"distance": "f32"}),
+    (
+        structs.DistanceSensorData(),
+        ["time_stamp", "distance", "min_distance", "max_distance", "relative_pose"],
+        {"distance": "f32"},
+    ),
     (structs.CameraInfo(), ["pose", "fov", "proj_mat"], {"fov": "f32"}),
     (structs.VesselState(), ["speed", "kinematics_estimated", "timestamp"], {"speed": "f32", "timestamp": "uint"}),
-    (structs.DisturbanceControls(), ["wind_force", "wind_angle", "current_velocity", "current_angle"],
-     {"wind_force": "f32"}),
+    (
+        structs.DisturbanceControls(),
+        ["wind_force", "wind_angle", "current_velocity", "current_angle"],
+        {"wind_force": "f32"},
+    ),
 ]
 
 
@@ -95,9 +156,15 @@ def test_vessel_controls_as_the_repo_client_sends_them():
     short = structs.VesselControls.from_wire({"thruster_forces": [0.3], "thruster_angles": [0.5, 0.4]})
     assert short.thruster_forces == (0.3,) + (0.0,) * 9
     assert short.thruster_angles == (0.5, 0.4) + (0.0,) * 8
-    legacy = structs.VesselControls.from_wire({"MAX_THRUSTER_COUNT": 10, "thruster_forces": [0.0] * 10,
-                                               "thruster_angles": [0.0] * 10, "rudder_thrust": 0.8,
-                                               "rudder_angle": 0.5})
+    legacy = structs.VesselControls.from_wire(
+        {
+            "MAX_THRUSTER_COUNT": 10,
+            "thruster_forces": [0.0] * 10,
+            "thruster_angles": [0.0] * 10,
+            "rudder_thrust": 0.8,
+            "rudder_angle": 0.5,
+        }
+    )
     assert legacy.thruster_forces == (0.8,) * 10 and legacy.thruster_angles == (0.5,) * 10
     with pytest.raises(structs.WireTypeError, match="at most 10"):
         structs.VesselControls.from_wire({"thruster_forces": [0.1] * 11})

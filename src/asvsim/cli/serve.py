@@ -30,12 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default="port",
         help="world: scenario name (lake, port, canal, pcg_port) or scenario file (default: port)",
     )
-    p.add_argument(
-        "--host", default=None, help="address to bind (default: the settings' LocalHostIp, else 127.0.0.1)"
-    )
-    p.add_argument(
-        "--port", type=int, default=None, help="TCP port (default: the settings' ApiServerPort, else 41451)"
-    )
+    p.add_argument("--host", default=None, help="address to bind (default: the settings' LocalHostIp, else 127.0.0.1)")
+    p.add_argument("--port", type=int, default=None, help="TCP port (default: the settings' ApiServerPort, else 41451)")
     p.add_argument(
         "--clock",
         choices=("realtime", "lockstep"),

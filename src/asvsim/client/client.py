@@ -170,9 +170,7 @@ class VehicleClient:
         self, camera_name: Any, image_type: int, vehicle_name: str = "", annotation_name: str = ""
     ) -> bytes | None:
         """PNG bytes of one image, or None when the camera gave nothing."""
-        result = self.client.call(
-            "simGetImage", str(camera_name), int(image_type), vehicle_name, annotation_name
-        )
+        result = self.client.call("simGetImage", str(camera_name), int(image_type), vehicle_name, annotation_name)
         if result in ("", b"", "\0", b"\0"):
             return None
         return result
@@ -193,10 +191,7 @@ class VehicleClient:
         return [Vector3r.from_msgpack(v) for v in self.client.call("simGetInstanceSegmentationColorMap")]
 
     def simListInstanceSegmentationPoses(self, ned: bool = True, only_visible: bool = False) -> list[Pose]:
-        return [
-            Pose.from_msgpack(p)
-            for p in self.client.call("simListInstanceSegmentationPoses", ned, only_visible)
-        ]
+        return [Pose.from_msgpack(p) for p in self.client.call("simListInstanceSegmentationPoses", ned, only_visible)]
 
     @staticmethod
     def simGetSegmentationColorMap() -> np.ndarray:
@@ -246,13 +241,9 @@ class VehicleClient:
         return BarometerData.from_msgpack(self.client.call("getBarometerData", barometer_name, vehicle_name))
 
     def getMagnetometerData(self, magnetometer_name: str = "", vehicle_name: str = "") -> MagnetometerData:
-        return MagnetometerData.from_msgpack(
-            self.client.call("getMagnetometerData", magnetometer_name, vehicle_name)
-        )
+        return MagnetometerData.from_msgpack(self.client.call("getMagnetometerData", magnetometer_name, vehicle_name))
 
-    def getDistanceSensorData(
-        self, distance_sensor_name: str = "", vehicle_name: str = ""
-    ) -> DistanceSensorData:
+    def getDistanceSensorData(self, distance_sensor_name: str = "", vehicle_name: str = "") -> DistanceSensorData:
         return DistanceSensorData.from_msgpack(
             self.client.call("getDistanceSensorData", distance_sensor_name, vehicle_name)
         )
@@ -266,13 +257,9 @@ class VesselClient(VehicleClient):
 
     def setVesselControls(self, vehicle_name: str = "", controls: VesselControls | None = None) -> None:
         """Send thruster commands; note the vehicle name comes first (as in ASVSim)."""
-        self.client.call(
-            "setVesselControls", vehicle_name, controls if controls is not None else VesselControls(0, 0)
-        )
+        self.client.call("setVesselControls", vehicle_name, controls if controls is not None else VesselControls(0, 0))
 
-    def setDisturbanceControls(
-        self, vehicle_name: str = "", controls: DisturbanceControls | None = None
-    ) -> None:
+    def setDisturbanceControls(self, vehicle_name: str = "", controls: DisturbanceControls | None = None) -> None:
         self.client.call(
             "setDisturbanceControls",
             vehicle_name,

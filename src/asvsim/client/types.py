@@ -165,9 +165,7 @@ class Vector3r(MsgpackMixin):
 class Quaternionr(MsgpackMixin):
     """Quaternion; constructed and sent as (x, y, z, w) like the original client."""
 
-    def __init__(
-        self, x_val: float = 0.0, y_val: float = 0.0, z_val: float = 0.0, w_val: float = 1.0
-    ) -> None:
+    def __init__(self, x_val: float = 0.0, y_val: float = 0.0, z_val: float = 0.0, w_val: float = 1.0) -> None:
         self.x_val = x_val
         self.y_val = y_val
         self.z_val = z_val
@@ -209,12 +207,7 @@ class Quaternionr(MsgpackMixin):
         raise TypeError(f"unsupported operand type(s) for /: Quaternionr and {type(other).__name__}")
 
     def dot(self, other: Quaternionr) -> float:
-        return (
-            self.x_val * other.x_val
-            + self.y_val * other.y_val
-            + self.z_val * other.z_val
-            + self.w_val * other.w_val
-        )
+        return self.x_val * other.x_val + self.y_val * other.y_val + self.z_val * other.z_val + self.w_val * other.w_val
 
     def cross(self, other: Quaternionr) -> Quaternionr:
         return (self * other - other * self) / 2
@@ -253,9 +246,7 @@ class Quaternionr(MsgpackMixin):
 class Pose(MsgpackMixin):
     """Position and orientation."""
 
-    def __init__(
-        self, position_val: Vector3r | None = None, orientation_val: Quaternionr | None = None
-    ) -> None:
+    def __init__(self, position_val: Vector3r | None = None, orientation_val: Quaternionr | None = None) -> None:
         self.position = position_val if position_val is not None else Vector3r()
         self.orientation = orientation_val if orientation_val is not None else Quaternionr()
 

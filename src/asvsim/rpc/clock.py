@@ -149,8 +149,9 @@ class SimClock:
                     backlog = target - self.steps
                     if backlog * wall_per_step > 1.0:  # more than a second behind: drop it
                         if not self.lagging:
-                            log.warning("physics cannot keep up with ClockSpeed %g; running as fast as it can",
-                                        self.clock_speed)
+                            log.warning(
+                                "physics cannot keep up with ClockSpeed %g; running as fast as it can", self.clock_speed
+                            )
                         self.lagging = True
                         self._anchor_wall = time.monotonic()
                         self._anchor_steps = self.steps

@@ -76,18 +76,25 @@ def _f32_array(values: np.ndarray) -> bytes:
     return _array_header(flat.shape[0]) + rec.tobytes()
 
 
+def _f32(x: float) -> bytes:
+    try:
+        return b"\xca" + struct.pack(">f", x)
+    except OverflowError:  # beyond float32's range: +-inf, as a C++ double-to-float conversion gives
+        return b"\xca" + struct.pack(">f", math.copysign(math.inf, x))
+
+
 def _encode(obj: Any, out: list[bytes]) -> None:
     if obj is None or obj is True or obj is False:
         out.append(msgpack.packb(obj))
     elif type(obj) is F32:
-        out.append(b"\xca" + struct.pack(">f", obj))
+        out.append(_f32(obj))
     elif isinstance(obj, bool | np.bool_):
         out.append(msgpack.packb(bool(obj)))
     elif isinstance(obj, int | np.integer):
         out.append(msgpack.packb(int(obj)))
     elif isinstance(obj, np.floating):
         if obj.dtype == np.float32:
-            out.append(b"\xca" + struct.pack(">f", float(obj)))
+            out.append(_f32(float(obj)))
         else:
             out.append(msgpack.packb(float(obj)))
     elif isinstance(obj, float):
@@ -228,10 +235,7 @@ def unknown_method_error(name: str, argc: int) -> str:
 
 def arity_error(name: str, expected: int, got: int) -> str:
     """rpclib's answer to a call with the wrong number of arguments."""
-    return (
-        f"rpclib: Function '{name}' was called with an invalid number of arguments. "
-        f"Expected: {expected}, got: {got}"
-    )
+    return f"rpclib: Function '{name}' was called with an invalid number of arguments. Expected: {expected}, got: {got}"
 
 
 def exception_error(name: str, argc: int | str, what: str) -> str:

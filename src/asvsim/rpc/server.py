@@ -164,9 +164,7 @@ class RpcServer:
                 conn.close()
                 continue
             conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-            threading.Thread(
-                target=self._serve_connection, args=(conn,), name="rpc-conn", daemon=True
-            ).start()
+            threading.Thread(target=self._serve_connection, args=(conn,), name="rpc-conn", daemon=True).start()
 
     # ---- one connection --------------------------------------------------------------------
 
@@ -215,9 +213,7 @@ class RpcServer:
         log.info("rpc: request of more than %d bytes refused", self.max_request_bytes)
         if msgid is None:
             return
-        what = (
-            f"request of at least {size} bytes exceeds the server's limit of {self.max_request_bytes} bytes"
-        )
+        what = f"request of at least {size} bytes exceeds the server's limit of {self.max_request_bytes} bytes"
         self._send(conn, protocol.pack_response(msgid, protocol.exception_error(method, "?", what), None))
 
     def _drain(self, conn: socket.socket, seconds: float = 1.0) -> None:
@@ -251,12 +247,20 @@ class RpcServer:
             return self._send(conn, protocol.pack_response(msgid, f"rpclib: {exc.args[0]}", None))
         if kind == protocol.RESPONSE:
             return True  # a server never asked anything: ignore stray responses
-        error, result = self.dispatch(method, params)
         if kind == protocol.NOTIFICATION:
+            error, _ = self.dispatch(method, params)
             if error is not None:
                 log.info("rpc: notification %s failed: %s", method, error)
             return True
         assert msgid is not None
+        return self._send(conn, self.answer(msgid, method, params))
+
+    def answer(self, msgid: int, method: str, params: list[Any]) -> bytes:
+        """Run one request and return its encoded response ``[1, msgid, error, result]``.
+
+        A result that cannot be encoded, or whose encoding is larger than `max_response_bytes`,
+        becomes an error answer."""
+        error, result = self.dispatch(method, params)
         try:
             payload = protocol.pack_response(msgid, error, result)
         except (TypeError, ValueError, OverflowError) as exc:
@@ -270,7 +274,7 @@ class RpcServer:
                 f"{self.max_response_bytes} bytes (ask for fewer or smaller images)"
             )
             payload = protocol.pack_response(msgid, protocol.exception_error(method, len(params), what), None)
-        return self._send(conn, payload)
+        return payload
 
     def dispatch(self, method: str, params: list[Any]) -> tuple[str | None, Any]:
         """Run one call; returns ``(error string or None, result)``."""

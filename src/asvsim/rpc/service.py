@@ -14,11 +14,13 @@ Frames on the wire:
 
 from __future__ import annotations
 
+import copy
 import logging
 import math
 import re
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -44,6 +46,12 @@ GRAVITY = 9.80665
 MAX_IMAGE_PIXELS = 4096 * 4096
 #: Longest regex accepted by simListSceneObjects.
 MAX_REGEX_LEN = 1000
+#: Largest |coordinate| a pose may have, m.
+MAX_POSITION_M = 1.0e6
+#: Largest wind force (N), current (m/s) and wind speed (m/s) accepted.
+MAX_WIND_FORCE_N = 1.0e7
+MAX_CURRENT_MPS = 20.0
+MAX_WIND_MPS = 100.0
 #: Most obstacles simAddObstacle may add.
 MAX_OBSTACLES = 1000
 
@@ -85,6 +93,14 @@ def _yaw_q(psi: float) -> structs.Quaternionr:
     return structs.Quaternionr(math.cos(psi / 2), 0.0, 0.0, math.sin(psi / 2))
 
 
+def _location(value: Any, what: str) -> structs.Vector2r:
+    """A received Vector2r location (m) that must be finite and within +-MAX_POSITION_M."""
+    loc = structs.Vector2r.from_wire(value, what)
+    if not all(math.isfinite(c) and abs(c) <= MAX_POSITION_M for c in (loc.x_val, loc.y_val)):
+        raise ValueError(f"{what} must be finite and within +-{MAX_POSITION_M:g} m, got ({loc.x_val}, {loc.y_val})")
+    return loc
+
+
 def _nan_pose() -> structs.Pose:
     nan = math.nan
     return structs.Pose(_v3(nan, nan, nan), structs.Quaternionr(nan, nan, nan, nan))
@@ -114,11 +130,11 @@ class VesselService:
         self._wind_n = np.array(self.settings.wind_n, dtype=float)
         self.sim = self._build_sim(scenario.scene, default_start=start)
         speed = self.config.clock_speed if self.config.clock_speed is not None else self.settings.clock_speed
-        self.clock = SimClock(
-            self._step, self.sim.physics_dt, self.lock, mode=self.config.clock, clock_speed=speed
-        )
+        self.clock = SimClock(self._step, self.sim.physics_dt, self.lock, mode=self.config.clock, clock_speed=speed)
         self._cameras: dict[str, Any] = {}
-        self._camera_error: str | None = None
+        # GL contexts belong to the thread that made them: every rig is built, used and released
+        # on this one thread, whichever connection asks for images.
+        self._render_pool: ThreadPoolExecutor | None = None
 
     # ---- construction ----------------------------------------------------------------------
 
@@ -177,8 +193,7 @@ class VesselService:
                     sensor = self._make_sensor(s)
                 except ImportError as exc:
                     self._sensor_errors[(v.name, s.name)] = (
-                        f"the {s.sensor_type.name.lower()} model is not "
-                        f"available in this asvsim build ({exc})"
+                        f"the {s.sensor_type.name.lower()} model is not available in this asvsim build ({exc})"
                     )
                     continue
                 sim.attach_sensor(v.name, sensor)
@@ -241,11 +256,50 @@ class VesselService:
     def stop(self) -> None:
         """Stop the physics thread and release renderers."""
         self.clock.stop()
+        if self._render_pool is not None:
+            self._on_render_thread(self._release_cameras)
+            self._render_pool.shutdown(wait=True)
+            self._render_pool = None
+
+    def _release_cameras(self) -> None:
+        """Free the renderers (on the render thread)."""
         for rig in self._cameras.values():
             release = getattr(rig, "release", None)
             if callable(release):
                 release()
         self._cameras.clear()
+
+    def _on_render_thread(self, fn: Any) -> Any:
+        """Run `fn()` on the render thread and return its result (or raise its exception)."""
+        if self._render_pool is None:
+            self._render_pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="asvsim-render")
+        return self._render_pool.submit(fn).result()
+
+    def state_snapshot(self) -> dict[str, Any]:
+        """Everything an RPC call can change, as plain data (for checks that a call changed nothing).
+
+        The simulator's full snapshot (clock, vessels, commands, disturbances, collisions, traffic,
+        generators, sensors) plus the service's own state: API-control and arm flags, added
+        obstacles, wind (NED m/s), NED origin (world m), port generation, pause flag, steps run,
+        time base of the stamps (ns) and the service's generator. Wall-clock quantities are left out.
+        """
+        with self.lock:
+            snap = self.sim.snapshot()
+            return {
+                "sim": {f: getattr(snap, f) for f in snap.__dataclass_fields__},
+                "vessels": tuple(self.sim.vessel_names),
+                "api_enabled": dict(self._api_enabled),
+                "armed": dict(self._armed),
+                "obstacles": tuple(self._obstacles),
+                "wind_n": self._wind_n.copy(),
+                "origin_n": self.origin_n.copy(),
+                "generation_active": self.generation_active,
+                "port": None if self.port is None else self.port.scene.geometry_hash(),
+                "paused": self.clock.paused,
+                "steps": self.clock.steps,
+                "time_base_ns": self._time_base_ns,
+                "rng": copy.deepcopy(self._rng.bit_generator.state),
+            }
 
     # ---- helpers ---------------------------------------------------------------------------
 
@@ -336,9 +390,7 @@ class VesselService:
             kept = {}
             if self.config.mode == "asvsim":  # the original keeps the last controls over a reset
                 kept = {
-                    n: (s.thrust_cmd, s.angle_cmd)
-                    for n in self.sim.vessel_names
-                    for s in [self.sim.vessel_state(n)]
+                    n: (s.thrust_cmd, s.angle_cmd) for n in self.sim.vessel_names for s in [self.sim.vessel_state(n)]
                 }
             t = self.sim.time_s
             # added obstacles are not reset (spawned actors stay in the original): they go on from
@@ -367,9 +419,7 @@ class VesselService:
     def simContinueForFrames(self, frames: Any) -> None:  # noqa: N802
         n = _arg("int", frames, "frames")
         if not 0 <= n <= 10_000_000:
-            raise ValueError(
-                f"frames must be an integer in [0, 10000000] (one frame = one physics step), got {n}"
-            )
+            raise ValueError(f"frames must be an integer in [0, 10000000] (one frame = one physics step), got {n}")
         self.clock.continue_for_steps(n)
 
     def listVehicles(self) -> list[str]:  # noqa: N802
@@ -379,9 +429,7 @@ class VesselService:
         return self.settings.text
 
     def simPrintLogMessage(self, message: Any, message_param: Any, severity: Any) -> None:  # noqa: N802
-        log.info(
-            "client: %s %s", _arg("str", message, "message"), _arg("str", message_param, "message_param")
-        )
+        log.info("client: %s %s", _arg("str", message, "message"), _arg("str", message_param, "message_param"))
         _arg("int", severity, "severity")
 
     def simEnableWeather(self, enable: Any) -> None:  # noqa: N802
@@ -427,9 +475,7 @@ class VesselService:
             name = self._vehicle(vehicle_name)
             params = self.sim.vessel_params(name)
             k = params.n_thrusters
-            lo = np.array(
-                [-1.0 if (t.reversible and self.config.mode == "paper") else 0.0 for t in params.thrusters]
-            )
+            lo = np.array([-1.0 if (t.reversible and self.config.mode == "paper") else 0.0 for t in params.thrusters])
             thrust = np.clip(np.array(c.thruster_forces[:k]), lo, 1.0)
             angle = np.clip(np.array(c.thruster_angles[:k]), 0.0, 1.0)
             self.sim.set_controls(name, thrust, angle)
@@ -437,6 +483,15 @@ class VesselService:
     def setDisturbanceControls(self, vehicle_name: Any, controls: Any) -> None:  # noqa: N802
         """Wind force (N) towards `wind_angle` and current (m/s) towards `current_angle` (rad, world)."""
         d = structs.DisturbanceControls.from_wire(controls, "controls")
+        if abs(d.wind_force) > MAX_WIND_FORCE_N:
+            raise ValueError(
+                f"controls.wind_force must be in [-{MAX_WIND_FORCE_N:g}, {MAX_WIND_FORCE_N:g}] N, got {d.wind_force:g}"
+            )
+        if abs(d.current_velocity) > MAX_CURRENT_MPS:
+            raise ValueError(
+                f"controls.current_velocity must be in [-{MAX_CURRENT_MPS:g}, {MAX_CURRENT_MPS:g}] m/s, "
+                f"got {d.current_velocity:g}"
+            )
         speed, direction = d.current_velocity, d.current_angle
         if speed < 0:
             speed, direction = -speed, direction + math.pi
@@ -456,8 +511,8 @@ class VesselService:
     def simSetWind(self, wind: Any) -> None:  # noqa: N802
         """Wind velocity (NED m/s, the direction the air moves) for every vessel."""
         w = structs.Vector3r.from_wire(wind, "wind").as_array()
-        if not np.all(np.isfinite(w)):
-            raise ValueError(f"wind must be finite, got {w.tolist()}")
+        if not (np.all(np.isfinite(w)) and math.hypot(*w) <= MAX_WIND_MPS):
+            raise ValueError(f"wind must be finite with a speed <= {MAX_WIND_MPS:g} m/s, got {w.tolist()}")
         with self.lock:
             speed = float(math.hypot(w[0], w[1]))
             wdir = math.atan2(-w[1], -w[0]) if speed > 0 else 0.0
@@ -484,14 +539,19 @@ class VesselService:
         q = p.orientation
         if not (np.all(np.isfinite(pos)) and math.isfinite(v)):
             raise ValueError("pose and speed must be finite")
+        if np.any(np.abs(pos) > MAX_POSITION_M):
+            raise ValueError(f"pose.position must be within +-{MAX_POSITION_M * 100:g} cm, got {(pos * 100).tolist()}")
         if abs(v) > 100_000:
             raise ValueError(f"speed must be in [-100000, 100000] cm/s, got {v}")
+        towards_start = (q.w_val, q.x_val, q.y_val, q.z_val) == (1.0, 1.0, 1.0, 1.0)
+        if not (towards_start or math.isfinite(q.yaw())):  # checked before any random draw
+            raise ValueError("pose.orientation must be finite")
         with self.lock:
             if len(self._obstacles) >= MAX_OBSTACLES:
                 raise MethodError(f"at most {MAX_OBSTACLES} obstacles can be added")
             if np.all(pos == 0.0):
                 pos = np.array([self._rng.uniform(-100.0, 100.0), self._rng.uniform(-100.0, 100.0), 1.9])
-            if (q.w_val, q.x_val, q.y_val, q.z_val) == (1.0, 1.0, 1.0, 1.0):
+            if towards_start:
                 psi = math.atan2(-2.0 - pos[1], 41.0 - pos[0]) + math.radians(self._rng.uniform(-90.0, 90.0))
             else:
                 psi = q.yaw()
@@ -564,6 +624,14 @@ class VesselService:
             raise ValueError(f'type must be "port", "blocks" or "" (all give a port channel), got {kind!r}')
         if not 1 <= n <= 200:
             raise ValueError(f"length (number of segments) must be in [1, 200], got {n}")
+        if not (math.isfinite(a0) and math.isfinite(a1) and -90.0 <= a0 <= a1 <= 90.0):
+            raise ValueError(
+                f"mina, maxa (turn per segment, deg) must satisfy -90 <= mina <= maxa <= 90, got {a0}, {a1}"
+            )
+        if not (math.isfinite(d0) and math.isfinite(d1) and 10.0 <= d0 <= d1 <= 100_000.0):
+            raise ValueError(
+                f"mind, maxd (segment length, cm) must satisfy 10 <= mind <= maxd <= 100000, got {d0}, {d1}"
+            )
         from asvsim.world.pcg import PortParams, generate_port
 
         params = PortParams(segments=n, seed=s % 2**32, length_m=(d0 / 100.0, d1 / 100.0), angle_deg=(a0, a1))
@@ -582,7 +650,8 @@ class VesselService:
             self.sim = sim
             self.port = port
             self._obstacles = []
-            self._cameras.clear()
+            if self._cameras:
+                self._on_render_thread(self._release_cameras)
             self.clock.reanchor()
         return True
 
@@ -590,7 +659,7 @@ class VesselService:
         """[goal, left, right] of channel section `distance`, metres relative to `initial_location`
         (or to the vessel when it is (0, 0)); an unreachable section gives points at (0, 0)."""
         k = _arg("int", distance, "distance")
-        loc = structs.Vector2r.from_wire(initial_location, "initial_location")
+        loc = _location(initial_location, "initial_location")
         with self.lock:
             if self.port is None:
                 return [structs.Vector2r(), structs.Vector2r(), structs.Vector2r()]
@@ -606,7 +675,7 @@ class VesselService:
 
     def getRelLocation(self, initial_location: Any) -> list[structs.Vector2r]:  # noqa: N802
         """[absolute, relative]: the vessel's world position (m) and that minus `initial_location`."""
-        loc = structs.Vector2r.from_wire(initial_location, "initial_location")
+        loc = _location(initial_location, "initial_location")
         with self.lock:
             p = self.sim.vessel_state(self.sim.vessel_names[0]).eta_n[:2]
         return [
@@ -762,14 +831,21 @@ class VesselService:
         if (cfg.width, cfg.height, cfg.fov_rad) != (cap.width, cap.height, cap.fov):
             rig.set_camera(cfg.with_resolution(cap.width, cap.height, cap.fov))
         st = self.sim.vessel_state(vehicle)
-        data = rig.capture(
-            cam.name,
-            st.eta_n,
-            time_s=self.sim.time_s,
-            dynamic_mesh=self.sim.dynamic_meshes(),
-            image_types=(req.image_type,),
-            objects=self.sim.all_objects(),
-        )
+        try:
+            data = rig.capture(
+                cam.name,
+                st.eta_n,
+                time_s=self.sim.time_s,
+                dynamic_mesh=self.sim.dynamic_meshes(),
+                image_types=(req.image_type,),
+                objects=self.sim.all_objects(),
+            )
+        except Exception as exc:  # a GL failure: drop the rig so that the next call starts afresh
+            self._cameras.pop(vehicle, None)
+            release = getattr(rig, "release", None)
+            if callable(release):
+                release()
+            raise MethodError(f"rendering camera {cam.name} failed: {type(exc).__name__}: {exc}") from exc
         q = data.orientation_wxyz
         common = dict(
             camera_name=req.camera_name,
@@ -811,11 +887,9 @@ class VesselService:
                     pixels += cap.width * cap.height
             if pixels > MAX_IMAGE_PIXELS:
                 raise ValueError(f"the requests ask for {pixels} pixels; at most {MAX_IMAGE_PIXELS} per call")
-            return [self._render(vehicle, r) for r in reqs]
+            return self._on_render_thread(lambda: [self._render(vehicle, r) for r in reqs])
 
-    def simGetImage(
-        self, camera_name: Any, image_type: Any, vehicle_name: Any, annotation_name: Any
-    ) -> bytes:  # noqa: N802
+    def simGetImage(self, camera_name: Any, image_type: Any, vehicle_name: Any, annotation_name: Any) -> bytes:  # noqa: N802
         req = structs.ImageRequest(
             camera_name=_arg("str", camera_name, "camera_name"),
             image_type=_arg("int", image_type, "image_type"),
@@ -888,6 +962,8 @@ class VesselService:
             q = p.orientation
             x = p.position.x_val + self.origin_n[0] if math.isfinite(p.position.x_val) else st.eta_n[0]
             y = p.position.y_val + self.origin_n[1] if math.isfinite(p.position.y_val) else st.eta_n[1]
+            if abs(x) > MAX_POSITION_M or abs(y) > MAX_POSITION_M:
+                raise ValueError(f"pose.position must be within +-{MAX_POSITION_M:g} m")
             qv = (q.w_val, q.x_val, q.y_val, q.z_val)
             psi = q.yaw() if all(math.isfinite(c) for c in qv) and any(qv) else st.eta_n[2]
             self.sim.set_pose(name, x, y, psi)
@@ -927,6 +1003,8 @@ class VesselService:
         if not all(math.isfinite(v) for v in (p.position.x_val, p.position.y_val)):
             raise ValueError("pose.position must be finite")
         x, y = p.position.x_val + self.origin_n[0], p.position.y_val + self.origin_n[1]
+        if abs(x) > MAX_POSITION_M or abs(y) > MAX_POSITION_M:
+            raise ValueError(f"pose.position must be within +-{MAX_POSITION_M:g} m")
         with self.lock:
             if name in self.sim.vessel_names:
                 self.sim.set_pose(name, x, y, p.orientation.yaw())
@@ -934,6 +1012,8 @@ class VesselService:
             for i, o in enumerate(self._obstacles):
                 if o.name == name:
                     psi = p.orientation.yaw()
+                    if not math.isfinite(psi):
+                        raise ValueError("pose.orientation must be finite")
                     self._obstacles[i] = replace(o, eta0_n=np.array([x, y, psi]), t0_s=self.sim.time_s)
                     self._install_obstacles()
                     return True

@@ -541,9 +541,7 @@ _VEHICLE_IGNORED = {
 }
 
 
-def builtin_cameras(
-    length_m: float = 5.0, defaults: tuple[CaptureSettings, ...] = ()
-) -> tuple[CameraSettings, ...]:
+def builtin_cameras(length_m: float = 5.0, defaults: tuple[CaptureSettings, ...] = ()) -> tuple[CameraSettings, ...]:
     """The five vessel cameras (body NED mounts, m / rad) for a hull of `length_m`.
 
     front_center at the bow 2 m above the water looking ahead; front_right / front_left 0.5 m to
@@ -559,8 +557,7 @@ def builtin_cameras(
         "back_center": MountPose(x=stern, z=-2.0, yaw=math.pi),
     }
     return tuple(
-        CameraSettings(name=n, mount=mounts[n], capture=defaults, aliases=a)
-        for n, a in VESSEL_CAMERA_ALIASES.items()
+        CameraSettings(name=n, mount=mounts[n], capture=defaults, aliases=a) for n, a in VESSEL_CAMERA_ALIASES.items()
     )
 
 
@@ -572,8 +569,7 @@ def _vehicle(
     vt = r.string("VehicleType", "MilliAmpere")
     if vt.lower() not in VEHICLE_TYPES:
         raise ValueError(
-            f"{path}.VehicleType must be one of MilliAmpere, Qiuxin, Cybership2, Mariner "
-            f"(case-insensitive); got {vt!r}"
+            f"{path}.VehicleType must be one of MilliAmpere, Qiuxin, Cybership2, Mariner (case-insensitive); got {vt!r}"
         )
     vtype = VEHICLE_TYPES[vt.lower()]
     hydro_obj = r.obj_of("HydroDynamics")
@@ -658,9 +654,7 @@ def parse_settings(text: str) -> Settings:
     clock = r.string("ClockType", "")
     if clock not in CLOCK_TYPES:
         raise ValueError(f'ClockType must be one of "", "ScalableClock", "SteppableClock"; got {clock!r}')
-    geo = _Reader(
-        r.obj_of("OriginGeopoint"), "OriginGeopoint", {"Latitude", "Longitude", "Altitude"}, set(), notes
-    )
+    geo = _Reader(r.obj_of("OriginGeopoint"), "OriginGeopoint", {"Latitude", "Longitude", "Altitude"}, set(), notes)
     wind = _Reader(r.obj_of("Wind"), "Wind", {"X", "Y", "Z"}, set(), notes)
     cam_defaults_obj = r.obj_of("CameraDefaults")
     cd = _Reader(

@@ -36,9 +36,7 @@ def _w(kind: Any, default: Any = None, factory: Any = None) -> Any:
 
 
 def _bad(what: str, expected: str, value: Any) -> WireTypeError:
-    return WireTypeError(
-        f"std::bad_cast: {what} must be {expected}, got {type(value).__name__} {value!r:.60}"
-    )
+    return WireTypeError(f"std::bad_cast: {what} must be {expected}, got {type(value).__name__} {value!r:.60}")
 
 
 def _decode_float(value: Any, what: str) -> float:
