@@ -268,6 +268,28 @@ def test_obstacles_collisions_and_object_poses(served):
     assert boat.position.y_val == pytest.approx(50.0) and boat.position.x_val > 0.5  # 1 m/s north
 
 
+def test_obstacle_special_cases_random_position_and_heading_towards_the_start(served):
+    c = client_for(served)
+    special = airsim.Quaternionr(1.0, 1.0, 1.0, 1.0)
+    spots = []
+    for _ in range(20):
+        assert c.simAddObstacle(airsim.Pose(airsim.Vector3r(0, 0, 0), special), 0, "boat") is True
+    for k in range(20):
+        pose = c.simGetObjectPose(f"NPCSpawn_{k}", False)  # Unreal frame, cm
+        x, y = pose.position.x_val / 100.0, pose.position.y_val / 100.0
+        assert -100.0 <= x <= 100.0 and -100.0 <= y <= 100.0  # position (0,0,0): random in [-100, 100] m
+        yaw = airsim.to_eularian_angles(pose.orientation)[2]
+        bearing = math.atan2(-2.0 - y, 41.0 - x)  # towards Unreal (4100, -200) cm
+        assert abs(math.remainder(yaw - bearing, 2 * math.pi)) <= math.pi / 2 + 1e-5
+        spots.append((round(x, 3), round(y, 3)))
+    assert len(set(spots)) == 20
+    # an ordinary pose is taken as it is (cm, yaw)
+    c.simAddObstacle(airsim.Pose(airsim.Vector3r(2500, -700, 0), airsim.to_quaternion(0, 0, 1.0)), 0, "boat")
+    pose = c.simGetObjectPose("NPCSpawn_20", False)
+    assert (pose.position.x_val, pose.position.y_val) == pytest.approx((2500.0, -700.0))
+    assert airsim.to_eularian_angles(pose.orientation)[2] == pytest.approx(1.0, abs=1e-5)
+
+
 def test_collision_flag_is_cleared_on_read(served):
     c = client_for(served)
     c.simAddObstacle(airsim.Pose(airsim.Vector3r(600, 0, 0), airsim.Quaternionr()), 0, "buoy")

@@ -16,6 +16,7 @@ BENCHMARKS: dict[str, str] = {
     "world": "asvsim.sim.bench:run_benchmark",
     "camera": "asvsim.datasets.bench:run_benchmark",
     "sensors": "asvsim.sensors.bench:run_benchmark",
+    "rpc": "asvsim.rpc.bench:run_benchmark",
     "env": "asvsim.envs.bench:run_benchmark",
 }
 
