@@ -1,8 +1,9 @@
 """`asvsim bench rpc`: throughput and latency of `asvsim serve` over 127.0.0.1.
 
-`run_benchmark() -> dict` starts a real `asvsim serve` process (port scenario, real-time clock at
-ClockSpeed 1 with its physics thread running, one MilliAmpere with a 450-point single-channel LiDAR
-"Lidar1" and 640x480 cameras) and measures it with `asvsim.rpc.client.RpcClient` from this process:
+`run_benchmark() -> dict` starts a real `asvsim serve` process with its default set-up (port
+scenario, real-time clock at ClockSpeed 1 with its physics thread running, one MilliAmpere with
+GNSS, IMU and the 450-point single-channel LiDAR "Lidar1") and 640x480 cameras, and measures it
+with `asvsim.rpc.client.RpcClient` from this process:
 
     getVesselState_per_s        sequential getVesselState calls per second, one client
     getLidarData_450_per_s      sequential getLidarData calls per second (450 points a scan), one client
@@ -31,37 +32,17 @@ from pathlib import Path
 import numpy as np
 
 from asvsim.rpc.client import RpcClient
+from asvsim.rpc.settings import DEFAULT_SETTINGS_JSON
 
 VEHICLE = "MilliAmpere"
 
-BENCH_SETTINGS = {
-    "SettingsVersion": 2.0,
-    "SimMode": "Vessel",
-    "ClockSpeed": 1,
-    "CameraDefaults": {"CaptureSettings": [{"ImageType": 0, "Width": 640, "Height": 480, "FOV_Degrees": 90}]},
-    "Vehicles": {
-        VEHICLE: {
-            "VehicleType": "MilliAmpere",
-            "Sensors": {
-                "Lidar1": {
-                    "SensorType": 6,
-                    "Enabled": True,
-                    "NumberOfChannels": 1,
-                    "RotationsPerSecond": 10,
-                    "MeasurementsPerCycle": 450,
-                    "Range": 100,
-                    "Z": -3.2,
-                    "VerticalFOVUpper": -2,
-                    "VerticalFOVLower": -3,
-                    "HorizontalFOVStart": -180,
-                    "HorizontalFOVEnd": 180,
-                },
-                "Gps": {"SensorType": 3, "Enabled": True},
-                "Imu": {"SensorType": 2, "Enabled": True},
-            },
-        }
-    },
-}
+
+def _bench_settings() -> dict:
+    """The default set-up of `asvsim serve` (`DEFAULT_SETTINGS_JSON`) with 640x480 cameras."""
+    settings = json.loads(DEFAULT_SETTINGS_JSON)
+    settings["CameraDefaults"] = {"CaptureSettings": [{"ImageType": 0, "Width": 640, "Height": 480, "FOV_Degrees": 90}]}
+    return settings
+
 
 IMAGE_REQUEST = {"camera_name": "0", "image_type": 0, "pixels_as_float": False, "compress": False}
 CONTROLS = {"thruster_forces": [0.3, 0.3], "thruster_angles": [0.5, 0.5]}
@@ -69,7 +50,7 @@ CONTROLS = {"thruster_forces": [0.3, 0.3], "thruster_angles": [0.5, 0.5]}
 
 def _start_server(folder: Path) -> tuple[subprocess.Popen, int]:
     settings = folder / "settings.json"
-    settings.write_text(json.dumps(BENCH_SETTINGS))
+    settings.write_text(json.dumps(_bench_settings()))
     cmd = [sys.executable, "-m", "asvsim.cli.main", "serve", "--settings", str(settings), "--port", "0"]
     proc = subprocess.Popen(cmd, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert proc.stdout is not None
