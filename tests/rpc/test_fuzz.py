@@ -5,11 +5,14 @@ way atheris' FuzzedDataProvider does (every byte chooses something: method, argu
 type of each value, struct templates with the right keys and hostile values). Most requests are
 near-valid, so they reach the handlers' type, range and name checks rather than stopping at arity.
 
-The check of "state unchanged" is a replay: the requests the fuzzed server accepted are replayed,
-in order, on a fresh in-process service with the same seed. Both end in exactly the same state
-(`VesselService.state_snapshot`) only if every rejected request on the fuzzed server changed
-nothing (no half-applied command, no random draw, no stray flag). The replay also checks every
-rejected request on its own (state before == state after) for the first requests.
+The check of "state unchanged" is a replay on a fresh in-process service with the same settings and
+seed: every request is sent to it again in order; each one the fuzzed server accepted must be
+accepted again, and each one it rejected must be rejected again and leave the state
+(`VesselService.state_snapshot`: simulator, flags, obstacles, generators) exactly as it was. At the
+end the fuzzed server and the replay must be in exactly the same state, which holds only if no
+rejected request on the fuzzed server changed anything either (no half-applied command, no random
+draw, no stray flag). Wall-time effects are kept out: simPause(False) becomes simPause(True), and
+stepping is bounded (at most 0.2 s or 20 frames a call, 1 to 3 PCG segments).
 """
 
 from __future__ import annotations

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import socket
 import struct
 import threading
@@ -26,6 +27,9 @@ def test_f32_and_f64_are_written_with_their_own_markers():
     expected = msgpack.packb([float(v) for v in values], use_single_float=True)
     assert protocol.pack(values) == expected
     assert protocol.pack(np.zeros(0, dtype=np.float32)) == b"\x90"
+    # beyond float32's range a C++ double-to-float conversion gives +-inf; so does the encoder
+    assert protocol.pack(F32(1e300)) == b"\xca" + struct.pack(">f", math.inf)
+    assert protocol.pack(F32(-1e39)) == b"\xca" + struct.pack(">f", -math.inf)
 
 
 @pytest.mark.parametrize("n", [0, 15, 16, 65535, 65536])
