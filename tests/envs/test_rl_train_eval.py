@@ -10,7 +10,7 @@ import pytest
 from asvsim.cli.main import main
 from asvsim.envs.episode import EVAL_SEED_BASE, TRAIN_SEED_LIMIT, eval_world_seeds
 from asvsim.envs.rl import evaluate, load_checkpoint, normalizer, train
-from asvsim.envs.sb3 import to_env_action, unit_box
+from asvsim.envs.sb3 import Sb3VecEnv, agent_features, to_env_action, unit_box
 from asvsim.envs.vector import PortNavigationVectorEnv
 
 
@@ -94,3 +94,16 @@ def test_bad_inputs(tmp_path, capsys):
         evaluate(lambda o: o, worlds=0)
     with pytest.raises(ValueError, match="env"):
         evaluate(lambda o: o, env_id="asvsim/ShipSim-v0")
+
+
+def test_agent_features_log_lidar_only(ppo_ckpt):
+    venv = PortNavigationVectorEnv(2)
+    obs, _ = venv.reset(seed=0)
+    f = agent_features(obs, 18)
+    np.testing.assert_array_equal(f[:, :18], obs[:, :18])
+    np.testing.assert_allclose(f[:, 18:], np.log1p(obs[:, 18:]), rtol=1e-6)
+    assert agent_features(obs, None) is obs
+    adapter = Sb3VecEnv(venv, seed=0, lidar_log=True)
+    assert adapter.lidar_start == 18
+    np.testing.assert_allclose(adapter.reset(), f, rtol=1e-6)  # same seed, same first observation
+    assert load_checkpoint(ppo_ckpt)[1]["lidar_features"] == "log1p"

@@ -6,7 +6,8 @@ Recipes (`RECIPES`):
   batch 256, replay buffer 5e5, learning starts 5000, train frequency 1, 2.5e6 steps, MLP 2 x 512
   ReLU, observations normalised with running statistics; one environment.
 * `ppo`: a CPU recipe: PPO on the batched vector env (32 environments x 256 steps per update,
-  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards). The learner,
+  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards, LiDAR sectors
+  seen as log(1 + range), see `asvsim.envs.sb3`). The learner,
   not the simulator, bounds the speed of CrossQ on a CPU (one gradient step per env step); PPO
   turns the vector env's throughput into samples.
 * `sac`: SAC with the CrossQ network and batch settings (for comparison).
@@ -48,6 +49,7 @@ class Recipe:
     timesteps: int
     kwargs: dict[str, Any] = field(default_factory=dict)
     norm_reward: bool = False
+    lidar_log: bool = False
 
 
 def _recipes() -> dict[str, Recipe]:
@@ -61,7 +63,7 @@ def _recipes() -> dict[str, Recipe]:
         "crossq": Recipe(algo="crossq", n_envs=1, timesteps=2_500_000, kwargs=paper),
         "sac": Recipe(algo="sac", n_envs=1, timesteps=2_500_000, kwargs=dict(paper)),
         "ppo": Recipe(
-            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True,
+            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True, lidar_log=True,
             kwargs={
                 "learning_rate": 3e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
                 "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "max_grad_norm": 0.5,
@@ -158,7 +160,7 @@ def train(
         torch.set_num_threads(threads)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=seed))
+    venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=seed, lidar_log=rc.lidar_log))
     vn = VecNormalize(venv, norm_obs=True, norm_reward=rc.norm_reward, clip_obs=10.0, gamma=0.99)
     cls = _algo_class(rc.algo)
     kwargs = dict(rc.kwargs)
@@ -171,7 +173,7 @@ def train(
     meta = {
         "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
         "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()}, "action_scaling": "unit",
-        "norm_reward": rc.norm_reward,
+        "norm_reward": rc.norm_reward, "lidar_features": "log1p" if rc.lidar_log else "raw",
     }  # fmt: skip
 
     class _Log(BaseCallback):
@@ -338,15 +340,17 @@ def evaluate_checkpoint(
     """`evaluate` a saved checkpoint on its own environment id."""
     from asvsim.envs.config import config_for
     from asvsim.envs.port_navigation import spaces_for
-    from asvsim.envs.sb3 import to_env_action
+    from asvsim.envs.sb3 import agent_features, to_env_action
 
     model, meta = load_checkpoint(path, device)
     norm = normalizer(meta)
-    env_space = spaces_for(config_for(_variant(meta["env_id"])))[1]
+    cfg = config_for(_variant(meta["env_id"]))
+    obs_space, env_space = spaces_for(cfg)
     unit = meta.get("action_scaling") == "unit"
+    lidar_start = obs_space.shape[0] - cfg.lidar.sectors if meta.get("lidar_features") == "log1p" else None
 
     def policy(obs: np.ndarray) -> np.ndarray:
-        act, _ = model.predict(norm(obs), deterministic=deterministic)
+        act, _ = model.predict(norm(agent_features(obs, lidar_start)), deterministic=deterministic)
         return to_env_action(env_space, act) if unit else act
 
     res = evaluate(policy, env_id=meta["env_id"], worlds=worlds, episodes=episodes, seed=seed)

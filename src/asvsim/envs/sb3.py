@@ -7,6 +7,10 @@ maps one onto the other: same-step autoreset with `infos[i]["terminal_observatio
 The agent sees the action Box rescaled to [-1, 1] per dimension (`to_env_action` maps it back):
 the paper's rear angle spans only [0.48, 0.52], which a Gaussian policy with unit-scale noise
 would otherwise hit only at its clipped ends.
+
+With `lidar_log=True` the agent sees the LiDAR sectors as log(1 + range / 1 m) (`agent_features`):
+linear ranges, normalised over a spread of tens of metres, hardly separate a buoy at 5 m from
+one at 15 m; their logarithms do. The environment's own observation stays the paper's.
 """
 
 from __future__ import annotations
@@ -18,6 +22,18 @@ from gymnasium import spaces
 from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from asvsim.envs.vector import PortNavigationVectorEnv
+
+
+def agent_features(obs: np.ndarray, lidar_start: int | None) -> np.ndarray:
+    """Observations (N, D) with the LiDAR entries from `lidar_start` on as log(1 + range / 1 m).
+
+    `lidar_start` None returns `obs` unchanged (raw features).
+    """
+    if lidar_start is None:
+        return obs
+    out = np.array(obs, dtype=np.float32, copy=True)
+    out[..., lidar_start:] = np.log1p(np.maximum(out[..., lidar_start:], 0.0))
+    return out
 
 
 def unit_box(space: spaces.Box) -> spaces.Box:
@@ -37,10 +53,12 @@ class Sb3VecEnv(VecEnv):
     Args:
         venv: the batched environment.
         seed: seed of the first reset (sub-env i gets seed + i); None = unseeded.
+        lidar_log: the agent sees log(1 + range) LiDAR sectors (`agent_features`).
     """
 
-    def __init__(self, venv: PortNavigationVectorEnv, seed: int | None = None) -> None:
+    def __init__(self, venv: PortNavigationVectorEnv, seed: int | None = None, lidar_log: bool = False) -> None:
         self.venv = venv
+        self.lidar_start = venv.single_observation_space.shape[0] - venv.cfg.lidar.sectors if lidar_log else None
         self.env_action_space = venv.single_action_space
         super().__init__(venv.num_envs, venv.single_observation_space, unit_box(venv.single_action_space))
         self._next_seed = seed
@@ -54,6 +72,7 @@ class Sb3VecEnv(VecEnv):
             seed = int(seeds[0])
         self._next_seed = None
         obs, _ = self.venv.reset(seed=seed)
+        obs = agent_features(obs, self.lidar_start)
         if hasattr(self, "_reset_seeds"):
             self._reset_seeds()
         return obs
@@ -75,13 +94,13 @@ class Sb3VecEnv(VecEnv):
         for i in np.flatnonzero(done):
             fin = info["final_info"][i]
             infos[i] = {
-                "terminal_observation": info["final_obs"][i],
+                "terminal_observation": agent_features(info["final_obs"][i], self.lidar_start),
                 "TimeLimit.truncated": bool(trunc[i] and not term[i]),
                 "is_success": bool(fin["is_success"]),
                 "collision": bool(fin["collision"]),
                 "waypoint": int(fin["waypoint"]),
             }
-        return obs, reward.astype(np.float32), done, infos
+        return agent_features(obs, self.lidar_start), reward.astype(np.float32), done, infos
 
     def close(self) -> None:
         """Close the batch."""
