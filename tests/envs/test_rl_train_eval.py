@@ -106,4 +106,20 @@ def test_agent_features_log_lidar_only(ppo_ckpt):
     adapter = Sb3VecEnv(venv, seed=0, lidar_log=True)
     assert adapter.lidar_start == 18
     np.testing.assert_allclose(adapter.reset(), f, rtol=1e-6)  # same seed, same first observation
-    assert load_checkpoint(ppo_ckpt)[1]["lidar_features"] == "log1p"
+    assert load_checkpoint(ppo_ckpt)[1]["lidar_features"] == "raw"
+
+
+def test_resume_continues_the_step_count_and_the_curve(ppo_ckpt, tmp_path):
+    _, meta0 = load_checkpoint(ppo_ckpt)
+    n0 = meta0["timesteps"]
+    ckpt = train(recipe="ppo", n_envs=2, timesteps=n0 + 300, out_dir=tmp_path, threads=1, resume=ppo_ckpt, log=print)
+    _, meta = load_checkpoint(ckpt.with_suffix(".zip"))
+    assert meta["timesteps"] > n0 and meta["resumed_from"]["timesteps"] == n0
+    assert meta["train_wall_s"] > meta0["train_wall_s"]
+    head = (ppo_ckpt.parent / "progress.csv").read_text().splitlines()
+    assert (tmp_path / "progress.csv").read_text().splitlines()[: len(head)] == head
+    with pytest.raises(ValueError, match="resume"):
+        train(recipe="crossq", resume=ppo_ckpt, out_dir=tmp_path / "x")
+    with pytest.raises(FileNotFoundError, match="resume"):
+        train(recipe="ppo", resume=tmp_path / "nothing.zip", out_dir=tmp_path / "x")
+    assert not (tmp_path / "x").exists()

@@ -6,8 +6,9 @@ Recipes (`RECIPES`):
   batch 256, replay buffer 5e5, learning starts 5000, train frequency 1, 2.5e6 steps, MLP 2 x 512
   ReLU, observations normalised with running statistics; one environment.
 * `ppo`: a CPU recipe: PPO on the batched vector env (32 environments x 256 steps per update,
-  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards, LiDAR sectors
-  seen as log(1 + range), see `asvsim.envs.sb3`). The learner,
+  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards). Seeing the
+  LiDAR sectors as log(1 + range) (`Recipe.lidar_log`, `asvsim.envs.sb3.agent_features`) learnt
+  worse in a 1.1 M-step trial (3 % vs 9 % success), so the recipe keeps the raw ranges. The learner,
   not the simulator, bounds the speed of CrossQ on a CPU (one gradient step per env step); PPO
   turns the vector env's throughput into samples.
 * `sac`: SAC with the CrossQ network and batch settings (for comparison).
@@ -63,7 +64,7 @@ def _recipes() -> dict[str, Recipe]:
         "crossq": Recipe(algo="crossq", n_envs=1, timesteps=2_500_000, kwargs=paper),
         "sac": Recipe(algo="sac", n_envs=1, timesteps=2_500_000, kwargs=dict(paper)),
         "ppo": Recipe(
-            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True, lidar_log=True,
+            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True,
             kwargs={
                 "learning_rate": 3e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
                 "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "max_grad_norm": 0.5,
@@ -128,12 +129,18 @@ def train(
     max_minutes: float = math.inf,
     save_every_minutes: float = 5.0,
     threads: int | None = None,
+    resume: str | Path | None = None,
     log: Callable[[str], None] = print,
 ) -> Path:
     """Train one agent; returns the checkpoint path (without suffix). See the module docstring.
 
     Args:
         threads: torch intra-op threads (None: torch's default).
+        resume: continue from this checkpoint (`NAME.zip`, same recipe and env): weights, optimiser
+            and observation statistics are restored, `timesteps` counts on from its step count,
+            the environments are reseeded with seed + that count, and its `progress.csv` rows
+            (if beside it) head the new one. Reward statistics restart (re-estimated in a few
+            updates).
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
@@ -158,23 +165,51 @@ def train(
         if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
             raise ValueError(f"threads: must be an integer >= 1, got {threads!r}")
         torch.set_num_threads(threads)
+    prev: dict[str, Any] = {}
+    if resume is not None:
+        rpath = Path(resume).with_suffix(".zip")
+        if not rpath.exists() or not rpath.with_suffix(".json").exists():
+            raise FileNotFoundError(f"resume: {rpath} (with its .json beside it) does not exist")
+        prev = json.loads(rpath.with_suffix(".json").read_text())
+        if (prev.get("recipe"), prev.get("env_id")) != (recipe, env_id):
+            raise ValueError(
+                f"resume: checkpoint is recipe {prev.get('recipe')!r} on {prev.get('env_id')!r}, "
+                f"not {recipe!r} on {env_id!r}"
+            )
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=seed, lidar_log=rc.lidar_log))
+    done0 = int(prev.get("timesteps", 0))
+    env_seed = seed + done0
+    venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=env_seed, lidar_log=rc.lidar_log))
     vn = VecNormalize(venv, norm_obs=True, norm_reward=rc.norm_reward, clip_obs=10.0, gamma=0.99)
     cls = _algo_class(rc.algo)
     kwargs = dict(rc.kwargs)
     if "n_steps" in kwargs:  # PPO: a minibatch no larger than the rollout
         kwargs["batch_size"] = min(kwargs["batch_size"], kwargs["n_steps"] * n)
-    model = cls("MlpPolicy", vn, seed=seed, device=device, verbose=0, **kwargs)
     ckpt = out / "model"
     curve_path = out / "progress.csv"
-    t0 = time.time()
+    head_rows: list[list[str]] = []
+    if resume is not None:
+        s_ = prev["obs_norm"]
+        vn.obs_rms.mean = np.asarray(s_["mean"], float)
+        vn.obs_rms.var = np.asarray(s_["var"], float)
+        vn.obs_rms.count = float(s_["count"])
+        model = cls.load(str(rpath), env=vn, device=device)
+        old_csv = rpath.parent / "progress.csv"
+        if old_csv.exists():
+            rows = list(csv.reader(old_csv.open()))[1:]
+            head_rows = [r for r in rows if int(r[0]) <= done0]
+    else:
+        model = cls("MlpPolicy", vn, seed=seed, device=device, verbose=0, **kwargs)
+    wall0 = float(prev.get("train_wall_s", 0.0))
+    t0 = time.time() - wall0
     meta = {
         "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
         "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()}, "action_scaling": "unit",
         "norm_reward": rc.norm_reward, "lidar_features": "log1p" if rc.lidar_log else "raw",
     }  # fmt: skip
+    if resume is not None:
+        meta["resumed_from"] = {"checkpoint": str(resume), "timesteps": done0, "train_wall_s": wall0}
 
     class _Log(BaseCallback):
         def __init__(self) -> None:
@@ -182,6 +217,7 @@ def train(
             self.f = curve_path.open("w", newline="")
             self.w = csv.writer(self.f)
             self.w.writerow(["timesteps", "wall_s", "return", "length", "success", "collision"])
+            self.w.writerows(head_rows)
             self.last_save = time.time()
             self.recent: list[tuple[float, bool]] = []
             self.last_print = time.time()
@@ -205,12 +241,12 @@ def train(
             if now - self.last_save > save_every_minutes * 60:
                 _save(self.model, vn, ckpt, dict(meta, timesteps=self.num_timesteps, train_wall_s=now - t0))
                 self.last_save = now
-            return (now - t0) < max_minutes * 60
+            return (now - t0 - wall0) < max_minutes * 60
 
         def _on_training_end(self) -> None:
             self.f.close()
 
-    model.learn(total_timesteps=steps, callback=_Log())
+    model.learn(total_timesteps=max(steps - done0, 1), callback=_Log(), reset_num_timesteps=resume is None)
     wall = time.time() - t0
     _save(model, vn, ckpt, dict(meta, timesteps=int(model.num_timesteps), train_wall_s=wall))
     log(f"trained {model.num_timesteps} steps in {wall / 60:.1f} min -> {ckpt}.zip")
