@@ -1,0 +1,28 @@
+"""The checkpoint shipped with asvsim: small, self-describing, and what `asvsim eval` runs by default."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from asvsim.cli.main import main
+from asvsim.envs.rl import CHECKPOINT_DIR, default_checkpoint, load_checkpoint
+
+
+def test_shipped_checkpoint_is_small_and_carries_its_evaluation():
+    ckpt = default_checkpoint()
+    assert ckpt.parent == CHECKPOINT_DIR
+    assert ckpt.stat().st_size < 5_000_000
+    model, meta = load_checkpoint(ckpt)
+    assert meta["env_id"] == "asvsim/PortNavigation-v0" and meta["action_scaling"] == "unit"
+    ev = meta["evaluation"]
+    assert ev["worlds"] == 25 and ev["episodes_per_world"] == 10
+    assert ev["success_rate"] + ev["collision_rate"] + ev["timeout_rate"] == pytest.approx(1.0)
+
+
+def test_eval_defaults_to_the_shipped_checkpoint(capsys):
+    assert main(["eval", "--worlds", "1", "--episodes", "1"]) == 0
+    res = json.loads(capsys.readouterr().out)
+    assert res["checkpoint"] == str(default_checkpoint())
+    assert res["success_rate"] + res["collision_rate"] + res["timeout_rate"] == pytest.approx(1.0)
