@@ -26,3 +26,18 @@ def test_eval_defaults_to_the_shipped_checkpoint(capsys):
     res = json.loads(capsys.readouterr().out)
     assert res["checkpoint"] == str(default_checkpoint())
     assert res["success_rate"] + res["collision_rate"] + res["timeout_rate"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("path", sorted(CHECKPOINT_DIR.glob("*.zip")), ids=lambda p: p.stem)
+def test_every_shipped_checkpoint_loads_and_names_its_env(path):
+    import gymnasium as gym
+
+    import asvsim.envs  # noqa: F401  (registers the ids)
+
+    model, meta = load_checkpoint(path)
+    assert path.stat().st_size < 5_000_000
+    env = gym.make(meta["env_id"])
+    assert model.observation_space.shape == env.observation_space.shape
+    ev = meta["evaluation"]
+    assert ev["env_id"] == meta["env_id"] and ev["episodes"] == ev["worlds"] * ev["episodes_per_world"]
+    assert ev["success_rate"] + ev["collision_rate"] + ev["timeout_rate"] == pytest.approx(1.0)
