@@ -9,7 +9,7 @@ One pass through what asvsim does, everything written under --out:
    the Simulator: `channel_dwa/` (trajectory, radar image, cross-track/heading errors, summary);
 4. a small labelled camera dataset in the port (RGB / depth / segmentation, COCO + YOLO labels,
    LiDAR, radar): `dataset/` (skipped with a note when no OpenGL 3.3 context can be made);
-5. the shipped RL checkpoint on one held-out port world, when a checkpoint is bundled: `rl_eval.json`.
+5. the shipped RL checkpoints on 5 held-out port worlds (2 episodes each): `rl_eval.json`.
 
 `summary.json` gathers the headline numbers of each part and the wall time it took.
 """
@@ -111,10 +111,15 @@ def _rl(out: Path, mode: str) -> dict[str, Any]:
         print(f"  skipped: {exc}")
         return {"skipped": str(exc)}
 
-    res = evaluate_checkpoint(ckpts[0], worlds=1, episodes=2)
-    (out / "rl_eval.json").write_text(json.dumps(res, indent=1))
-    print(f"  {ckpts[0].name}: success {res['success_rate']:.2f}, collision {res['collision_rate']:.2f} (1 world)")
-    return {k: res[k] for k in ("success_rate", "collision_rate", "timeout_rate")}
+    results = {}
+    for ckpt in ckpts:
+        res = evaluate_checkpoint(ckpt, worlds=5, episodes=2)
+        results[ckpt.stem] = res
+        print(f"  {ckpt.name} ({res['env_id']}): success {res['success_rate']:.2f}, "
+              f"collision {res['collision_rate']:.2f} on 5 held-out worlds x 2 episodes")  # fmt: skip
+    (out / "rl_eval.json").write_text(json.dumps(results, indent=1))
+    keys = ("success_rate", "collision_rate", "timeout_rate")
+    return {name: {k: res[k] for k in keys} for name, res in results.items()}
 
 
 PARTS: dict[str, tuple[str, Callable[[Path, str], dict[str, Any]]]] = {
@@ -122,7 +127,7 @@ PARTS: dict[str, tuple[str, Callable[[Path, str], dict[str, Any]]]] = {
     "pcg": ("procedural port channel", _pcg),
     "channel_dwa": ("DWA channel experiment (paper Fig. 10/11)", _channel_dwa),
     "dataset": ("labelled camera/LiDAR/radar dataset, port", _dataset),
-    "rl": ("RL agent on a held-out port", _rl),
+    "rl": ("RL agents on held-out ports", _rl),
 }
 
 
