@@ -201,3 +201,30 @@ def test_config_validation_and_airsim_settings():
     assert cfg.horizontal_fov_start_rad == pytest.approx(-math.pi) and cfg.range_m == 100.0
     with pytest.raises(ValueError, match="NumberOfChannels"):
         LidarCfg.from_airsim_settings("l", {"NumberOfChannels": 2.5})
+
+
+def test_threaded_scene_cast_equals_serial_cast():
+    """The chunked multi-threaded path returns exactly the single-threaded hits (ranges, labels, normals)."""
+    rng = np.random.default_rng(4)
+    meshes = []
+    for k in range(30):
+        c = rng.uniform(-100, 100, 2)
+        half = rng.uniform(1, 8, 2)
+        meshes.append(box((c[0] - half[0], c[1] - half[1], -8), (c[0] + half[0], c[1] + half[1], 2), k))
+    mesh = TriangleMesh.concatenate(meshes)
+    m = 3 * 65536 + 123  # several chunks and a ragged tail
+    o = np.column_stack([rng.uniform(-5, 5, (m, 2)), np.full(m, -3.0)])
+    d = rng.normal(size=(m, 3))
+    r = rng.uniform(5.0, 300.0, m)
+    serial = SceneCaster(mesh).cast(o, d, r, water=True, normals=True)
+    threaded = SceneCaster(mesh, threads=2)
+    try:
+        par = threaded.cast(o, d, r, water=True, normals=True)
+        scalar = threaded.cast(o, d, 150.0)
+    finally:
+        threaded.close()
+    assert np.array_equal(serial.distance, par.distance) and np.array_equal(serial.object_index, par.object_index)
+    assert np.array_equal(serial.normal_n, par.normal_n)
+    assert 0.05 < np.isfinite(par.distance).mean() < 0.95  # rays both hit and miss
+    ref = SceneCaster(mesh).cast(o, d, 150.0)
+    assert np.array_equal(ref.distance, scalar.distance) and np.array_equal(ref.object_index, scalar.object_index)

@@ -279,6 +279,7 @@ class SceneCaster:
         self.static = MeshCaster(static_mesh, threads=threads)
         self.dynamic: MeshCaster | None = None
         self._merged: MeshCaster | None = None
+        self._pool: ThreadPoolExecutor | None = None
 
     def set_dynamic(self, mesh: TriangleMesh | None) -> None:
         """Replace the moving geometry (world NED, current poses); None or empty clears it."""
@@ -303,7 +304,44 @@ class SceneCaster:
         cull_backfaces: bool = True,
         normals: bool = False,
     ) -> RayHits:
-        """Nearest hit over static, dynamic and (if `water`) the water surface; see `MeshCaster.cast`."""
+        """Nearest hit over static, dynamic and (if `water`) the water surface; see `MeshCaster.cast`.
+
+        With `threads` > 1 a large batch is split into chunks of at most `_CHUNK` rays and every
+        stage (preparation, Embree, back-face continuation, labels) runs per chunk on the pool, so
+        the NumPy work around the casts is spread over the cores too.
+        """
+        o = np.asarray(origins_n, dtype=float).reshape(-1, 3)
+        d = np.asarray(directions_n, dtype=float).reshape(-1, 3)
+        m = len(o)
+        if self.threads == 1 or m <= _CHUNK or len(d) != m:
+            return self._cast_serial(o, d, max_range_m, water, cull_backfaces, normals)
+        r = np.asarray(max_range_m, dtype=float)
+        if r.ndim and r.shape != (m,):
+            raise ValueError(f"max_range_m: a scalar or ({m},) array, got shape {r.shape}")
+        if self._pool is None:
+            self._pool = ThreadPoolExecutor(self.threads, thread_name_prefix="asvsim-scene")
+        bounds = np.linspace(0, m, max(self.threads, -(-m // _CHUNK)) + 1).astype(int)
+
+        def part(ab: tuple[int, int]) -> RayHits:
+            a, b = ab
+            return self._cast_serial(o[a:b], d[a:b], r[a:b] if r.ndim else r, water, cull_backfaces, normals)
+
+        parts = list(self._pool.map(part, zip(bounds[:-1], bounds[1:], strict=True)))
+        return RayHits(
+            np.concatenate([h.distance for h in parts]),
+            np.concatenate([h.object_index for h in parts]),
+            np.concatenate([h.normal_n for h in parts]) if normals else None,
+        )
+
+    def _cast_serial(
+        self,
+        origins_n: np.ndarray,
+        directions_n: np.ndarray,
+        max_range_m: float | np.ndarray,
+        water: bool,
+        cull_backfaces: bool,
+        normals: bool,
+    ) -> RayHits:
         rays = Rays.make(origins_n, directions_n, max_range_m)
         first = self._merged if self._merged is not None else self.static
         hits = first.cast_rays(rays, cull_backfaces=cull_backfaces, normals=normals)
@@ -318,3 +356,6 @@ class SceneCaster:
         for c in (self.static, self.dynamic, self._merged):
             if c is not None:
                 c.close()
+        if self._pool is not None:
+            self._pool.shutdown()
+            self._pool = None
