@@ -99,15 +99,15 @@ def _dataset(out: Path, mode: str) -> dict[str, Any]:
 
 
 def _rl(out: Path, mode: str) -> dict[str, Any]:
-    import asvsim.envs
+    from asvsim.envs.rl import CHECKPOINT_DIR, evaluate_checkpoint
 
-    ckpts = sorted((Path(asvsim.envs.__file__).parent / "checkpoints").glob("*.zip"))
+    ckpts = sorted(CHECKPOINT_DIR.glob("*.zip"))
     if not ckpts:
         print("  skipped: no bundled checkpoint")
         return {"skipped": "no bundled checkpoint"}
     try:
-        from asvsim.envs.rl import evaluate_checkpoint
-    except ImportError as exc:  # the rl extra (torch, stable-baselines3) is not installed
+        import stable_baselines3  # noqa: F401  (the rl extra: torch, stable-baselines3)
+    except ImportError as exc:
         print(f"  skipped: {exc}")
         return {"skipped": str(exc)}
 

@@ -269,12 +269,11 @@ def plot_curves(csv_path: str | Path, png_path: str | Path, window: int = 100) -
     k = max(1, min(window, len(rows)))
 
     def roll(v: np.ndarray) -> np.ndarray:
+        """Trailing mean over the last k values (fewer at the start)."""
         c = np.cumsum(np.r_[0.0, v])
-        out = np.empty(len(v))
-        for i in range(len(v)):
-            lo = max(0, i + 1 - k)
-            out[i] = (c[i + 1] - c[lo]) / (i + 1 - lo)
-        return out
+        end = np.arange(1, len(v) + 1)
+        lo = np.maximum(0, end - k)
+        return (c[end] - c[lo]) / (end - lo)
 
     fig, ax = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
     ax[0].plot(ep, ret, color="0.8", lw=0.5)

@@ -101,6 +101,19 @@ def _location(value: Any, what: str) -> structs.Vector2r:
     return loc
 
 
+def _check_world_xy(x: float, y: float) -> None:
+    """Reject a world position (m) outside +-MAX_POSITION_M."""
+    if abs(x) > MAX_POSITION_M or abs(y) > MAX_POSITION_M:
+        raise ValueError(f"pose.position must be within +-{MAX_POSITION_M:g} m")
+
+
+def _release_rig(rig: Any) -> None:
+    """Free a camera rig's GL resources (on the render thread), if it has any."""
+    release = getattr(rig, "release", None)
+    if callable(release):
+        release()
+
+
 def _nan_pose() -> structs.Pose:
     nan = math.nan
     return structs.Pose(_v3(nan, nan, nan), structs.Quaternionr(nan, nan, nan, nan))
@@ -264,9 +277,7 @@ class VesselService:
     def _release_cameras(self) -> None:
         """Free the renderers (on the render thread)."""
         for rig in self._cameras.values():
-            release = getattr(rig, "release", None)
-            if callable(release):
-                release()
+            _release_rig(rig)
         self._cameras.clear()
 
     def _on_render_thread(self, fn: Any) -> Any:
@@ -842,9 +853,7 @@ class VesselService:
             )
         except Exception as exc:  # a GL failure: drop the rig so that the next call starts afresh
             self._cameras.pop(vehicle, None)
-            release = getattr(rig, "release", None)
-            if callable(release):
-                release()
+            _release_rig(rig)
             raise MethodError(f"rendering camera {cam.name} failed: {type(exc).__name__}: {exc}") from exc
         q = data.orientation_wxyz
         common = dict(
@@ -962,8 +971,7 @@ class VesselService:
             q = p.orientation
             x = p.position.x_val + self.origin_n[0] if math.isfinite(p.position.x_val) else st.eta_n[0]
             y = p.position.y_val + self.origin_n[1] if math.isfinite(p.position.y_val) else st.eta_n[1]
-            if abs(x) > MAX_POSITION_M or abs(y) > MAX_POSITION_M:
-                raise ValueError(f"pose.position must be within +-{MAX_POSITION_M:g} m")
+            _check_world_xy(x, y)
             qv = (q.w_val, q.x_val, q.y_val, q.z_val)
             psi = q.yaw() if all(math.isfinite(c) for c in qv) and any(qv) else st.eta_n[2]
             self.sim.set_pose(name, x, y, psi)
@@ -1003,8 +1011,7 @@ class VesselService:
         if not all(math.isfinite(v) for v in (p.position.x_val, p.position.y_val)):
             raise ValueError("pose.position must be finite")
         x, y = p.position.x_val + self.origin_n[0], p.position.y_val + self.origin_n[1]
-        if abs(x) > MAX_POSITION_M or abs(y) > MAX_POSITION_M:
-            raise ValueError(f"pose.position must be within +-{MAX_POSITION_M:g} m")
+        _check_world_xy(x, y)
         with self.lock:
             if name in self.sim.vessel_names:
                 self.sim.set_pose(name, x, y, p.orientation.yaw())

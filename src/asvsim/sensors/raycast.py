@@ -276,7 +276,8 @@ class SceneCaster:
         self.threads = threads
         self.static_mesh = static_mesh
         self.merge = len(static_mesh.triangles) <= merge_below
-        self.static = MeshCaster(static_mesh, threads=threads)
+        # the casters stay single-threaded: `cast` splits whole batches over this object's own pool
+        self.static = MeshCaster(static_mesh)
         self.dynamic: MeshCaster | None = None
         self._merged: MeshCaster | None = None
         self._pool: ThreadPoolExecutor | None = None
@@ -290,9 +291,9 @@ class SceneCaster:
         if mesh is None or len(mesh.triangles) == 0:
             return
         if self.merge:
-            self._merged = MeshCaster(TriangleMesh.concatenate([self.static_mesh, mesh]), threads=self.threads)
+            self._merged = MeshCaster(TriangleMesh.concatenate([self.static_mesh, mesh]))
         else:
-            self.dynamic = MeshCaster(mesh, threads=self.threads)
+            self.dynamic = MeshCaster(mesh)
 
     def cast(
         self,
