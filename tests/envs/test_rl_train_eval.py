@@ -17,7 +17,8 @@ from asvsim.envs.vector import PortNavigationVectorEnv
 @pytest.fixture(scope="module")
 def ppo_ckpt(tmp_path_factory):
     out = tmp_path_factory.mktemp("ppo")
-    rc = main(["train", "--algo", "ppo", "--timesteps", "300", "--n-envs", "2", "--out", str(out), "--threads", "1"])
+    rc = main(["train", "--algo", "ppo", "--timesteps", "300", "--n-envs", "2", "--out", str(out), "--threads", "1",
+               "--imitation-iterations", "0"])  # fmt: skip
     assert rc == 0
     return out / "model.zip"
 
@@ -84,7 +85,11 @@ def test_bad_inputs(tmp_path, capsys):
         train(n_envs=0, out_dir=out)
     with pytest.raises(ValueError, match="timesteps"):
         train(timesteps=-5, out_dir=out)
+    with pytest.raises(ValueError, match="imitation_iterations"):
+        train(imitation_iterations=-1, out_dir=out)
     assert not out.exists()
+    assert main(["eval", "--expert", "--checkpoint", "x.zip"]) == 2
+    assert "--expert and --checkpoint" in capsys.readouterr().err
     missing = tmp_path / "none.zip"
     assert main(["eval", "--checkpoint", str(missing)]) == 2
     assert "none.zip" in capsys.readouterr().err

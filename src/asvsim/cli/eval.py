@@ -12,10 +12,21 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.worlds < 1 or args.episodes < 1:
         raise ValueError(f"--worlds and --episodes must be >= 1, got {args.worlds}, {args.episodes}")
-    res = evaluate_checkpoint(
-        args.checkpoint or default_checkpoint(), worlds=args.worlds, episodes=args.episodes, seed=args.seed,
-        deterministic=not args.stochastic, device=args.device,
-    )  # fmt: skip
+    if args.expert:
+        if args.checkpoint:
+            raise ValueError("--expert and --checkpoint: give one of them")
+        from asvsim.envs.config import config_for
+        from asvsim.envs.expert import GapFollower
+        from asvsim.envs.rl import evaluate, variant_of
+
+        teacher = GapFollower(config=config_for(variant_of(args.env)))
+        res = evaluate(teacher, env_id=args.env, worlds=args.worlds, episodes=args.episodes, seed=args.seed)
+        res["policy"] = "GapFollower (asvsim.envs.expert), default settings"
+    else:
+        res = evaluate_checkpoint(
+            args.checkpoint or default_checkpoint(), worlds=args.worlds, episodes=args.episodes, seed=args.seed,
+            deterministic=not args.stochastic, device=args.device,
+        )  # fmt: skip
     if args.curves:
         plot_curves(args.curves, Path(args.curves).with_name("curves.png"))
     text = json.dumps(res, indent=1)
@@ -36,6 +47,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--checkpoint", default=None, help="model .zip, its .json beside it (default: the checkpoint shipped in asvsim)"
     )
+    p.add_argument(
+        "--expert", action="store_true", help="evaluate the scripted GapFollower teacher instead of a checkpoint"
+    )
+    p.add_argument("--env", default="asvsim/PortNavigation-v0", help="environment id for --expert")
     p.add_argument("--worlds", type=int, default=25, help="held-out worlds (default 25)")
     p.add_argument("--episodes", type=int, default=10, help="episodes per world (default 10)")
     p.add_argument("--seed", type=int, default=0, help="seed of the obstacle draws")

@@ -12,6 +12,7 @@ def _run(args: argparse.Namespace) -> int:
     train(
         recipe=args.algo, env_id=args.env, timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed,
         out_dir=args.out, device=args.device, threads=args.threads, resume=args.resume,
+        imitation_iterations=args.imitation_iterations,
         max_minutes=args.max_minutes if args.max_minutes is not None else math.inf,
     )  # fmt: skip
     return 0
@@ -36,4 +37,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--max-minutes", type=float, default=None, help="stop after this wall-clock time (minutes)")
     p.add_argument("--threads", type=int, default=None, help="torch threads (default: torch's choice)")
     p.add_argument("--resume", default=None, help="continue training from this checkpoint (.zip, same --algo/--env)")
+    p.add_argument(
+        "--imitation-iterations", type=int, default=None,
+        help="DAgger iterations of the ppo recipe's warm start from the scripted teacher (0: none; "
+        "default: the recipe's)",
+    )  # fmt: skip
     p.set_defaults(func=_run)

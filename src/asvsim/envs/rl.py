@@ -6,7 +6,14 @@ Recipes (`RECIPES`):
   batch 256, replay buffer 5e5, learning starts 5000, train frequency 1, 2.5e6 steps, MLP 2 x 512
   ReLU, observations normalised with running statistics; one environment.
 * `ppo`: a CPU recipe: PPO on the batched vector env (32 environments x 256 steps per update,
-  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards). Seeing the
+  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards, learning rate
+  1e-4), warm-started by imitation: 8 DAgger iterations (32 envs x 1000 steps each, ~3 min) from
+  the scripted `asvsim.envs.expert.GapFollower` teacher (`asvsim.envs.imitation`), the policy's
+  log-std then set to -1, and the actor frozen for the first 10 PPO rollouts while the critic
+  learns the warm-started policy's values. Without the warm start (`imitation_iterations=0`),
+  PPO from scratch plateaus at 12-16 % success (buoys must be avoided some 60 decisions ahead,
+  beyond the reach of its advantage estimates; gamma 0.995 / lambda 0.98 did no better: 5 % at
+  2.5 M steps). Seeing the
   LiDAR sectors as log(1 + range) (`Recipe.lidar_log`, `asvsim.envs.sb3.agent_features`) learnt
   worse in a 1.1 M-step trial (3 % vs 9 % success), so the recipe keeps the raw ranges. The learner,
   not the simulator, bounds the speed of CrossQ on a CPU (one gradient step per env step); PPO
@@ -51,6 +58,9 @@ class Recipe:
     kwargs: dict[str, Any] = field(default_factory=dict)
     norm_reward: bool = False
     lidar_log: bool = False
+    imitation: dict[str, Any] | None = None
+    imitation_log_std: float = -1.0
+    critic_warmup_rollouts: int = 0
 
 
 def _recipes() -> dict[str, Recipe]:
@@ -64,9 +74,10 @@ def _recipes() -> dict[str, Recipe]:
         "crossq": Recipe(algo="crossq", n_envs=1, timesteps=2_500_000, kwargs=paper),
         "sac": Recipe(algo="sac", n_envs=1, timesteps=2_500_000, kwargs=dict(paper)),
         "ppo": Recipe(
-            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True,
+            algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True, critic_warmup_rollouts=10,
+            imitation={"iterations": 8, "steps": 1000, "n_envs": 32}, imitation_log_std=-1.0,
             kwargs={
-                "learning_rate": 3e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
+                "learning_rate": 1e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
                 "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "max_grad_norm": 0.5,
                 "policy_kwargs": {"net_arch": [256, 256], "activation_fn": torch.nn.ReLU, "log_std_init": -0.5},
             },
@@ -88,6 +99,11 @@ def _algo_class(algo: str) -> Any:
 
         return SAC
     raise ValueError(f"algo: must be one of {', '.join(ALGOS)}, got {algo!r}")
+
+
+def variant_of(env_id: str) -> str:
+    """The task variant (`asvsim.envs.config.VARIANTS` key) of a port-navigation id."""
+    return _variant(env_id)
 
 
 def _variant(env_id: str) -> str:
@@ -130,6 +146,7 @@ def train(
     save_every_minutes: float = 5.0,
     threads: int | None = None,
     resume: str | Path | None = None,
+    imitation_iterations: int | None = None,
     log: Callable[[str], None] = print,
 ) -> Path:
     """Train one agent; returns the checkpoint path (without suffix). See the module docstring.
@@ -140,7 +157,9 @@ def train(
             and observation statistics are restored, `timesteps` counts on from its step count,
             the environments are reseeded with seed + that count, and its `progress.csv` rows
             (if beside it) head the new one. Reward statistics restart (re-estimated in a few
-            updates).
+            updates). A resumed run does not repeat the imitation warm start.
+        imitation_iterations: DAgger iterations of the recipe's warm start (None: the recipe's;
+            0: none). The warm-started policy is also saved as `imitation.zip` / `.json`.
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
@@ -159,6 +178,12 @@ def train(
     steps = rc.timesteps if timesteps is None else timesteps
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 1:
         raise ValueError(f"timesteps: must be an integer >= 1, got {steps!r}")
+    if imitation_iterations is not None and (
+        isinstance(imitation_iterations, bool) or not isinstance(imitation_iterations, int) or imitation_iterations < 0
+    ):
+        raise ValueError(
+            f"imitation_iterations: must be an integer >= 0 (0: no warm start), got {imitation_iterations!r}"
+        )
     if not max_minutes > 0:
         raise ValueError(f"max_minutes: must be > 0, got {max_minutes!r}")
     if threads is not None:
@@ -181,7 +206,9 @@ def train(
     done0 = int(prev.get("timesteps", 0))
     env_seed = seed + done0
     venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=env_seed, lidar_log=rc.lidar_log))
-    vn = VecNormalize(venv, norm_obs=True, norm_reward=rc.norm_reward, clip_obs=10.0, gamma=0.99)
+    vn = VecNormalize(
+        venv, norm_obs=True, norm_reward=rc.norm_reward, clip_obs=10.0, gamma=float(rc.kwargs.get("gamma", 0.99))
+    )
     cls = _algo_class(rc.algo)
     kwargs = dict(rc.kwargs)
     if "n_steps" in kwargs:  # PPO: a minibatch no larger than the rollout
@@ -203,11 +230,21 @@ def train(
         model = cls("MlpPolicy", vn, seed=seed, device=device, verbose=0, **kwargs)
     wall0 = float(prev.get("train_wall_s", 0.0))
     t0 = time.time() - wall0
+    imitation_stats: dict[str, Any] | None = prev.get("imitation")
+    warmup = 0
+    if resume is None and rc.imitation is not None and imitation_iterations != 0:
+        imitation_stats = _warm_start(model, vn, rc, variant, seed, imitation_iterations, log)
+        _save(model, vn, out / "imitation", {"algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant,
+              "action_scaling": "unit", "lidar_features": "log1p" if rc.lidar_log else "raw",
+              "imitation": imitation_stats, "timesteps": 0, "train_wall_s": time.time() - t0})  # fmt: skip
+        warmup = rc.critic_warmup_rollouts
     meta = {
         "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
         "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()}, "action_scaling": "unit",
         "norm_reward": rc.norm_reward, "lidar_features": "log1p" if rc.lidar_log else "raw",
     }  # fmt: skip
+    if imitation_stats is not None:
+        meta["imitation"] = imitation_stats
     if resume is not None:
         meta["resumed_from"] = {"checkpoint": str(resume), "timesteps": done0, "train_wall_s": wall0}
 
@@ -221,6 +258,15 @@ def train(
             self.last_save = time.time()
             self.recent: list[tuple[float, bool]] = []
             self.last_print = time.time()
+            self.rollouts = 0
+            if warmup > 0:
+                _freeze_actor(model.policy, True)
+
+        def _on_rollout_end(self) -> None:
+            self.rollouts += 1
+            if self.rollouts == warmup:
+                _freeze_actor(self.model.policy, False)
+                log(f"critic warm-up done after {warmup} rollouts; actor released")
 
         def _on_step(self) -> bool:
             for info in self.locals.get("infos", []):
@@ -252,6 +298,40 @@ def train(
     log(f"trained {model.num_timesteps} steps in {wall / 60:.1f} min -> {ckpt}.zip")
     plot_curves(curve_path, out / "curves.png")
     return ckpt
+
+
+def _freeze_actor(policy: Any, frozen: bool) -> None:
+    """Stop (or restart) gradient flow into the actor (policy net, action head, log-std)."""
+    parts = [policy.mlp_extractor.policy_net, policy.action_net]
+    for p in [q for m in parts for q in m.parameters()] + [policy.log_std]:
+        p.requires_grad_(not frozen)
+
+
+def _warm_start(model: Any, vn: Any, rc: Recipe, variant: str, seed: int, iterations: int | None,
+                log: Callable[[str], None]) -> dict[str, Any]:  # fmt: skip
+    """DAgger from the `GapFollower` teacher (`asvsim.envs.imitation`), then the log-std reset."""
+    import torch
+
+    from asvsim.envs.config import config_for
+    from asvsim.envs.expert import GapFollower
+    from asvsim.envs.imitation import dagger
+
+    assert rc.imitation is not None
+    kw = dict(rc.imitation)
+    teacher_kw = kw.pop("teacher", {})
+    if iterations is not None:
+        kw["iterations"] = iterations
+    cfg = config_for(variant)
+    lidar_start = cfg.lidar.sectors if rc.lidar_log else None
+    if lidar_start is not None:
+        lidar_start = model.observation_space.shape[0] - cfg.lidar.sectors
+    teacher = GapFollower(config=cfg, **teacher_kw)
+    stats = dagger(model, vn, teacher, variant=variant, seed=seed + 7919, lidar_start=lidar_start, log=log, **kw)
+    with torch.no_grad():
+        model.policy.log_std.fill_(rc.imitation_log_std)
+    stats["teacher"] = {k: v for k, v in vars(teacher).items() if k != "config"}
+    stats["log_std_after"] = rc.imitation_log_std
+    return stats
 
 
 def plot_curves(csv_path: str | Path, png_path: str | Path, window: int = 100) -> None:
