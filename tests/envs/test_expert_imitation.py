@@ -156,3 +156,40 @@ def test_ppo_recipe_warm_start_freezes_the_actor_during_critic_warmup(tmp_path, 
                      imitation_iterations=0, log=lambda s: None)  # fmt: skip
     assert "imitation" not in rl.load_checkpoint(ckpt0.with_suffix(".zip"))[1]
     assert not (tmp_path / "none" / "imitation.zip").exists()
+
+
+def test_dagger_recipe_is_imitation_only(tmp_path, monkeypatch):
+    import csv
+    import dataclasses
+
+    import asvsim.envs.rl as rl
+
+    full = rl._recipes
+
+    def small() -> dict:
+        r = full()
+        r["dagger"] = dataclasses.replace(r["dagger"], imitation={"iterations": 2, "steps": 400, "n_envs": 2})
+        return r
+
+    monkeypatch.setattr(rl, "_recipes", small)
+    ckpt = rl.train(recipe="dagger", out_dir=tmp_path, threads=1, log=lambda s: None)
+    model, meta = rl.load_checkpoint(ckpt.with_suffix(".zip"))
+    assert meta["recipe"] == "dagger" and meta["timesteps"] == 2 * 400 * 2 and meta["lidar_features"] == "log1p"
+    assert meta["imitation"]["teacher"]["gain"] == GapFollower.for_task(config_for("paper")).gain
+    rows = list(csv.DictReader((tmp_path / "progress.csv").open()))
+    assert rows and all(int(r["length"]) <= 800 for r in rows)  # 1,600 env steps: at least one episode ended
+    assert [int(r["timesteps"]) for r in rows] == sorted(int(r["timesteps"]) for r in rows)
+    assert (tmp_path / "curves.png").exists() and not (tmp_path / "imitation.zip").exists()
+    res = rl.evaluate_checkpoint(ckpt.with_suffix(".zip"), worlds=1, episodes=1)
+    assert res["episodes"] == 1
+    with pytest.raises(ValueError, match="does not resume"):
+        rl.train(recipe="dagger", resume=ckpt.with_suffix(".zip"), out_dir=tmp_path / "r")
+    with pytest.raises(ValueError, match="imitation_iterations"):
+        rl.train(recipe="dagger", imitation_iterations=0, out_dir=tmp_path / "r")
+    assert not (tmp_path / "r").exists()
+
+
+def test_extended_teacher_settings():
+    t = GapFollower.for_task(config_for("extended"))
+    assert t.bow_gain > 0 and t.stop_range_m > 0
+    assert GapFollower.for_task(config_for("paper")) == GapFollower(config=config_for("paper"))

@@ -19,9 +19,9 @@ def _run(args: argparse.Namespace) -> int:
         from asvsim.envs.expert import GapFollower
         from asvsim.envs.rl import evaluate, variant_of
 
-        teacher = GapFollower(config=config_for(variant_of(args.env)))
+        teacher = GapFollower.for_task(config_for(variant_of(args.env)))
         res = evaluate(teacher, env_id=args.env, worlds=args.worlds, episodes=args.episodes, seed=args.seed)
-        res["policy"] = "GapFollower (asvsim.envs.expert), default settings"
+        res["policy"] = "GapFollower.for_task (asvsim.envs.expert)"
     else:
         res = evaluate_checkpoint(
             args.checkpoint or default_checkpoint(), worlds=args.worlds, episodes=args.episodes, seed=args.seed,

@@ -23,11 +23,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "train",
         help="train an RL agent on asvsim/PortNavigation-v0 (or a variant)",
-        description="Train an agent. --algo crossq uses the paper's Table 5 hyper-parameters (sb3-contrib "
-        "CrossQ, one env); --algo ppo is the faster CPU recipe on the batched vector env. Writes "
+        description="Train an agent. --algo dagger (default) imitates the scripted GapFollower teacher by "
+        "DAgger on the batched vector env (~8 min on one core); --algo ppo adds PPO fine-tuning after that "
+        "warm start; --algo crossq uses the paper's Table 5 hyper-parameters (sb3-contrib CrossQ, one env). Writes "
         "OUT/model.zip, OUT/model.json (normalisation, metadata), OUT/progress.csv and OUT/curves.png.",
     )
-    p.add_argument("--algo", choices=("crossq", "ppo", "sac"), default="ppo", help="training recipe (default ppo)")
+    p.add_argument(
+        "--algo", choices=("dagger", "ppo", "crossq", "sac"), default="dagger",
+        help="training recipe (default dagger: imitation of the scripted teacher, the shipped agents' recipe)",
+    )  # fmt: skip
     p.add_argument("--env", default="asvsim/PortNavigation-v0", help="environment id (asvsim/PortNavigation-*-v0)")
     p.add_argument("--timesteps", type=int, default=None, help="total env steps (default: the recipe's)")
     p.add_argument("--n-envs", type=int, default=None, help="environments in the batch (default: the recipe's)")

@@ -79,6 +79,7 @@ def dagger(
     seed: int = 0,
     lidar_start: int | None = None,
     log: Callable[[str], None] = print,
+    episode_log: Callable[[int, float, float, int, bool, bool], None] | None = None,
 ) -> dict[str, Any]:
     """Warm-start `model.policy`'s actor from `teacher` (see the module docstring).
 
@@ -88,6 +89,8 @@ def dagger(
         teacher: batched observations (N, D) -> environment actions (N, A).
         variant: task variant of the environments (`asvsim.envs.config.VARIANTS`).
         steps: vector steps per iteration (each gives `n_envs` samples).
+        episode_log: called once per finished episode with (env steps so far, wall s, return,
+            length, success, collision): the rows of a training curve (`progress.csv`).
     Returns:
         statistics per iteration (samples, episodes, success rate of the executed mixture, loss).
     """
@@ -103,6 +106,8 @@ def dagger(
     xs: list[np.ndarray] = []
     ys: list[np.ndarray] = []
     history = []
+    ret = np.zeros(n_envs)
+    done_steps = 0
     t0 = time.time()
     for it in range(iterations):
         beta = beta0**it
@@ -119,10 +124,17 @@ def dagger(
                 a_student, _ = model.predict(vn.normalize_obs(feat), deterministic=True)
                 use_teacher = rng.random(n_envs) < beta
                 act = np.where(use_teacher[:, None], a_teacher, to_env_action(env.single_action_space, a_student))
-            obs, _, term, trunc, info = env.step(act)
+            obs, reward, term, trunc, info = env.step(act)
+            ret += reward
+            done_steps += n_envs
             for i in np.flatnonzero(term | trunc):
+                fin = info["final_info"][i]
                 eps += 1
-                succ += bool(info["final_info"][i]["is_success"])
+                succ += bool(fin["is_success"])
+                if episode_log is not None:
+                    episode_log(done_steps, time.time() - t0, float(ret[i]), int(fin["steps"]), bool(fin["is_success"]),
+                                bool(fin["collision"]))  # fmt: skip
+                ret[i] = 0.0
         batch_x = np.concatenate(new)
         vn.obs_rms.update(batch_x)
         xs.append(batch_x)

@@ -46,6 +46,8 @@ from asvsim.envs.episode import eval_world_seeds
 from asvsim.envs.vector import PortNavigationVectorEnv
 
 ALGOS = ("crossq", "ppo", "sac")
+#: `asvsim train --algo` choices: the algorithms and the imitation-only recipe.
+RECIPE_NAMES = ("dagger", "ppo", "crossq", "sac")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -61,6 +63,7 @@ class Recipe:
     imitation: dict[str, Any] | None = None
     imitation_log_std: float = -1.0
     critic_warmup_rollouts: int = 0
+    fine_tune: bool = True
 
 
 def _recipes() -> dict[str, Recipe]:
@@ -70,17 +73,22 @@ def _recipes() -> dict[str, Recipe]:
         "learning_rate": 3e-4, "gamma": 0.99, "batch_size": 256, "buffer_size": 500_000, "learning_starts": 5000,
         "train_freq": 1, "policy_kwargs": {"net_arch": [512, 512], "activation_fn": torch.nn.ReLU},
     }  # fmt: skip
+    ppo = {
+        "learning_rate": 1e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
+        "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "max_grad_norm": 0.5,
+        "policy_kwargs": {"net_arch": [256, 256], "activation_fn": torch.nn.ReLU, "log_std_init": -0.5},
+    }  # fmt: skip
     return {
         "crossq": Recipe(algo="crossq", n_envs=1, timesteps=2_500_000, kwargs=paper),
         "sac": Recipe(algo="sac", n_envs=1, timesteps=2_500_000, kwargs=dict(paper)),
+        "dagger": Recipe(
+            algo="ppo", n_envs=32, timesteps=1, lidar_log=True, fine_tune=False,
+            imitation={"iterations": 12, "steps": 1000, "n_envs": 32}, kwargs=dict(ppo),
+        ),
         "ppo": Recipe(
             algo="ppo", n_envs=32, timesteps=5_000_000, norm_reward=True, critic_warmup_rollouts=10,
             imitation={"iterations": 8, "steps": 1000, "n_envs": 32}, imitation_log_std=-1.0,
-            kwargs={
-                "learning_rate": 1e-4, "n_steps": 256, "batch_size": 1024, "n_epochs": 10, "gamma": 0.99,
-                "gae_lambda": 0.95, "clip_range": 0.2, "ent_coef": 0.0, "max_grad_norm": 0.5,
-                "policy_kwargs": {"net_arch": [256, 256], "activation_fn": torch.nn.ReLU, "log_std_init": -0.5},
-            },
+            kwargs=ppo,
         ),
     }  # fmt: skip
 
@@ -135,7 +143,7 @@ def _save(model: Any, vn: Any, path: Path, meta: dict[str, Any]) -> None:
 
 def train(
     *,
-    recipe: str = "ppo",
+    recipe: str = "dagger",
     env_id: str = "asvsim/PortNavigation-v0",
     timesteps: int | None = None,
     n_envs: int | None = None,
@@ -190,6 +198,10 @@ def train(
         if isinstance(threads, bool) or not isinstance(threads, int) or threads < 1:
             raise ValueError(f"threads: must be an integer >= 1, got {threads!r}")
         torch.set_num_threads(threads)
+    if not rc.fine_tune and resume is not None:
+        raise ValueError(f"resume: recipe {recipe!r} trains by imitation only and does not resume")
+    if not rc.fine_tune and imitation_iterations == 0:
+        raise ValueError(f"imitation_iterations: recipe {recipe!r} is imitation only and needs >= 1, got 0")
     prev: dict[str, Any] = {}
     if resume is not None:
         rpath = Path(resume).with_suffix(".zip")
@@ -233,7 +245,27 @@ def train(
     imitation_stats: dict[str, Any] | None = prev.get("imitation")
     warmup = 0
     if resume is None and rc.imitation is not None and imitation_iterations != 0:
-        imitation_stats = _warm_start(model, vn, rc, variant, seed, imitation_iterations, log)
+        rows_: list[list[Any]] = []
+
+        def _episode(steps_: int, wall_: float, ret_: float, length_: int, succ_: bool, coll_: bool) -> None:
+            rows_.append([steps_, round(wall_, 2), round(ret_, 3), length_, int(succ_), int(coll_)])
+
+        imitation_stats = _warm_start(model, vn, rc, variant, seed, imitation_iterations, log, _episode)
+        if not rc.fine_tune:
+            with curve_path.open("w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["timesteps", "wall_s", "return", "length", "success", "collision"])
+                w.writerows(rows_)
+            wall = time.time() - t0
+            _save(model, vn, ckpt, {
+                "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
+                "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()},
+                "action_scaling": "unit", "lidar_features": "log1p" if rc.lidar_log else "raw",
+                "imitation": imitation_stats, "timesteps": int(imitation_stats["env_steps"]), "train_wall_s": wall,
+            })  # fmt: skip
+            log(f"imitation: {imitation_stats['env_steps']} env steps in {wall / 60:.1f} min -> {ckpt}.zip")
+            plot_curves(curve_path, out / "curves.png")
+            return ckpt
         _save(model, vn, out / "imitation", {"algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant,
               "action_scaling": "unit", "lidar_features": "log1p" if rc.lidar_log else "raw",
               "imitation": imitation_stats, "timesteps": 0, "train_wall_s": time.time() - t0})  # fmt: skip
@@ -307,9 +339,13 @@ def _freeze_actor(policy: Any, frozen: bool) -> None:
         p.requires_grad_(not frozen)
 
 
-def _warm_start(model: Any, vn: Any, rc: Recipe, variant: str, seed: int, iterations: int | None,
-                log: Callable[[str], None]) -> dict[str, Any]:  # fmt: skip
+def _warm_start(
+    model: Any, vn: Any, rc: Recipe, variant: str, seed: int, iterations: int | None,
+    log: Callable[[str], None], episode_log: Callable[..., None] | None = None,
+) -> dict[str, Any]:  # fmt: skip
     """DAgger from the `GapFollower` teacher (`asvsim.envs.imitation`), then the log-std reset."""
+    import dataclasses
+
     import torch
 
     from asvsim.envs.config import config_for
@@ -325,8 +361,9 @@ def _warm_start(model: Any, vn: Any, rc: Recipe, variant: str, seed: int, iterat
     lidar_start = cfg.lidar.sectors if rc.lidar_log else None
     if lidar_start is not None:
         lidar_start = model.observation_space.shape[0] - cfg.lidar.sectors
-    teacher = GapFollower(config=cfg, **teacher_kw)
-    stats = dagger(model, vn, teacher, variant=variant, seed=seed + 7919, lidar_start=lidar_start, log=log, **kw)
+    teacher = dataclasses.replace(GapFollower.for_task(cfg), **teacher_kw)
+    stats = dagger(model, vn, teacher, variant=variant, seed=seed + 7919, lidar_start=lidar_start, log=log,
+                   episode_log=episode_log, **kw)  # fmt: skip
     with torch.no_grad():
         model.policy.log_std.fill_(rc.imitation_log_std)
     stats["teacher"] = {k: v for k, v in vars(teacher).items() if k != "config"}
