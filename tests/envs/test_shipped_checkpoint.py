@@ -41,3 +41,14 @@ def test_every_shipped_checkpoint_loads_and_names_its_env(path):
     ev = meta["evaluation"]
     assert ev["env_id"] == meta["env_id"] and ev["episodes"] == ev["worlds"] * ev["episodes_per_world"]
     assert ev["success_rate"] + ev["collision_rate"] + ev["timeout_rate"] == pytest.approx(1.0)
+
+
+def test_recorded_evaluation_reproduces_on_its_first_world():
+    """The evaluation in the shipped JSON is what `evaluate_checkpoint` gives (world 0, all its episodes)."""
+    from asvsim.envs.rl import evaluate_checkpoint
+
+    ckpt = default_checkpoint()
+    ev = load_checkpoint(ckpt)[1]["evaluation"]
+    res = evaluate_checkpoint(ckpt, worlds=1, episodes=ev["episodes_per_world"], seed=ev["seed"])
+    assert res["world_seeds"] == ev["world_seeds"][:1]
+    assert res["success_per_world"][0] == pytest.approx(ev["success_per_world"][0])

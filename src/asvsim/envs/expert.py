@@ -23,8 +23,8 @@ Rules, per environment (batched over the leading axis):
 The defaults were first tried on the 25 x 10 held-out evaluation episodes (paper actions:
 `safe_range_m` 30 / 40 / 60 -> 48 / 63 / 60 % success; `gain` 3 / 6 -> 56 / 63 % at 30 m / 40 m)
 and then checked on training worlds (1000-1024 and 3000-3024 x 10 episodes: 63.2 % and 62.0 %), so
-the held-out rates are not the product of tuning on them. A random search over 40 settings found
-nothing better for the paper's actions; for the bow kinds `GapFollower.for_task` uses
+the held-out rates are not the product of tuning on them. Six random other settings were all
+worse for the paper's actions; for the bow kinds `GapFollower.for_task` uses
 `EXTENDED_SETTINGS` (a larger gain, bow gain 0.4, backing off inside 8 m).
 
 Units: metres and radians in the observation; the actions are the environment's own (its Box).
@@ -39,9 +39,9 @@ import numpy as np
 
 from asvsim.envs.config import PortNavConfig
 
-#: settings of the teacher in the bow action kinds (a 40-configuration random search on training
-#: worlds 1000-1024 x 6 episodes, confirmed on worlds 3000-3024 x 10: 75.2 % against 69.2 % for
-#: the defaults).
+#: settings of the teacher in the bow action kinds: the best of 21 random settings on training
+#: worlds 1000-1024 x 6 episodes (thrust 0.85 there), with the thrust then lowered to 0.7 of the
+#: bound (worlds 3000-3024 x 10 episodes: 73.2 -> 75.2 % success; the defaults: 69.2 %).
 EXTENDED_SETTINGS: dict[str, float] = {"gain": 10.0, "thrust": 0.7, "bow_gain": 0.4, "stop_range_m": 8.0}
 
 

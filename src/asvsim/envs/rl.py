@@ -5,19 +5,20 @@ Recipes (`RECIPES`):
 * `crossq`: the paper's (Appendix B, Table 5): sb3-contrib CrossQ, learning rate 3e-4, gamma 0.99,
   batch 256, replay buffer 5e5, learning starts 5000, train frequency 1, 2.5e6 steps, MLP 2 x 512
   ReLU, observations normalised with running statistics; one environment.
-* `ppo`: a CPU recipe: PPO on the batched vector env (32 environments x 256 steps per update,
-  10 epochs of minibatch 1024, MLP 2 x 256, normalised observations and rewards, learning rate
-  1e-4), warm-started by imitation: 8 DAgger iterations (32 envs x 1000 steps each, ~3 min) from
-  the scripted `asvsim.envs.expert.GapFollower` teacher (`asvsim.envs.imitation`), the policy's
-  log-std then set to -1, and the actor frozen for the first 10 PPO rollouts while the critic
-  learns the warm-started policy's values. Without the warm start (`imitation_iterations=0`),
-  PPO from scratch plateaus at 12-16 % success (buoys must be avoided some 60 decisions ahead,
-  beyond the reach of its advantage estimates; gamma 0.995 / lambda 0.98 did no better: 5 % at
-  2.5 M steps). Seeing the
-  LiDAR sectors as log(1 + range) (`Recipe.lidar_log`, `asvsim.envs.sb3.agent_features`) learnt
-  worse in a 1.1 M-step trial (3 % vs 9 % success), so the recipe keeps the raw ranges. The learner,
-  not the simulator, bounds the speed of CrossQ on a CPU (one gradient step per env step); PPO
-  turns the vector env's throughput into samples.
+* `dagger` (the default, and the recipe of the shipped agents): imitation of the scripted
+  `asvsim.envs.expert.GapFollower` teacher by DAgger (`asvsim.envs.imitation`): 12 iterations of
+  32 environments x 1000 steps (384 k env steps, ~4 min on one core), the student an SB3 PPO
+  policy (MLP 2 x 256) seeing the LiDAR sectors as log(1 + range) (`Recipe.lidar_log`,
+  `asvsim.envs.sb3.agent_features`: at 5-40 m, where buoys are, raw ranges normalised over a
+  spread of hundreds of metres hardly differ). No reinforcement learning step.
+* `ppo`: PPO on the batched vector env (32 environments x 256 steps per update, 10 epochs of
+  minibatch 1024, MLP 2 x 256, normalised observations and rewards, learning rate 1e-4), warm-
+  started by 8 DAgger iterations (raw LiDAR ranges), the policy's log-std then set to -1 and the
+  actor frozen for the first 10 rollouts while the critic learns the warm-started policy's
+  values. Measured: fine-tuning lowers the success rate (57 -> 48 % after 0.6 M steps); from
+  scratch (`imitation_iterations=0`) PPO plateaus at 12-16 % (buoys must be avoided some 60
+  decisions ahead; gamma 0.995 / lambda 0.98 did no better). Kept for research on the reward
+  and the fine-tuning, see benchmarks/RESULTS.md.
 * `sac`: SAC with the CrossQ network and batch settings (for comparison).
 
 Every recipe acts in the action Box rescaled to [-1, 1] (`asvsim.envs.sb3.to_env_action` maps the
