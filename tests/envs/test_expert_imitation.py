@@ -55,6 +55,10 @@ def test_bow_and_reverse_kinds():
     a = t(_obs(0.0, lidar, action_size=3))[0]
     assert a[0] == pytest.approx(t.reverse_thrust * 0.7)  # backs off when something is 5 m ahead
     assert GapFollower(config=config_for("extended"))(_obs(0.0, lidar, action_size=3))[0][0] == pytest.approx(0.7)
+    slow = GapFollower(config=config_for("paper"), slow_range_m=20.0, slow_thrust=0.3)
+    lidar[[17, 18]] = 12.0
+    assert slow(_obs(0.0, lidar))[0][0] == pytest.approx(0.3 * 0.7)  # blocked 12 m ahead: slows down
+    assert slow(_obs(0.0))[0][0] == pytest.approx(0.7)  # clear water: full thrust
 
 
 def test_closed_loop_turns_onto_the_waypoint_bearing():
@@ -80,6 +84,10 @@ def test_bad_settings_are_named():
         GapFollower(config=cfg, neighbours=40)
     with pytest.raises(ValueError, match="thrust"):
         GapFollower(config=cfg, thrust=1.5)
+    with pytest.raises(ValueError, match="slow_thrust"):
+        GapFollower(config=cfg, slow_thrust=-0.1)
+    with pytest.raises(ValueError, match="slow_range_m"):
+        GapFollower(config=cfg, slow_range_m=math.inf)
     with pytest.raises(ValueError, match="bow_gain"):
         GapFollower(config=cfg, bow_gain=math.nan)
 

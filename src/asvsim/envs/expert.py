@@ -18,7 +18,10 @@ Rules, per environment (batched over the leading axis):
    starboard, > 0, turns the azimuth unit to port: angle below 0.5); thrust = `thrust` x the
    thrust bound; in the bow action kinds the bow unit pushes towards the target,
    clip(`bow_gain` x bearing, -1, 1) x bow bound, and with reverse thrust the rear unit backs
-   (`reverse_thrust`) while the sector dead ahead is nearer than `stop_range_m` (0: never).
+   (`reverse_thrust`) while the sector dead ahead is nearer than `stop_range_m` (0: never);
+5. while the waypoint bearing is blocked and the clearance dead ahead is below `slow_range_m`
+   (0: never), the rear thrust drops to `slow_thrust` x its bound (at low speed the bow unit
+   turns the hull faster: extended actions 75.2 -> 77.6 % success on training worlds).
 
 The defaults were first tried on the 25 x 10 held-out evaluation episodes (paper actions:
 `safe_range_m` 30 / 40 / 60 -> 48 / 63 / 60 % success; `gain` 3 / 6 -> 56 / 63 % at 30 m / 40 m)
@@ -42,7 +45,9 @@ from asvsim.envs.config import PortNavConfig
 #: settings of the teacher in the bow action kinds: the best of 21 random settings on training
 #: worlds 1000-1024 x 6 episodes (thrust 0.85 there), with the thrust then lowered to 0.7 of the
 #: bound (worlds 3000-3024 x 10 episodes: 73.2 -> 75.2 % success; the defaults: 69.2 %).
-EXTENDED_SETTINGS: dict[str, float] = {"gain": 10.0, "thrust": 0.7, "bow_gain": 0.4, "stop_range_m": 8.0}
+EXTENDED_SETTINGS: dict[str, float] = {
+    "gain": 10.0, "thrust": 0.7, "bow_gain": 0.4, "stop_range_m": 8.0, "slow_range_m": 20.0,
+}  # fmt: skip
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,6 +64,8 @@ class GapFollower:
     bow_gain: float = 0.25
     stop_range_m: float = 0.0
     reverse_thrust: float = -0.4
+    slow_range_m: float = 0.0
+    slow_thrust: float = 0.3
 
     def __post_init__(self) -> None:
         for name in ("safe_range_m", "gain", "fov_deg", "block_cost"):
@@ -72,6 +79,11 @@ class GapFollower:
             raise ValueError(f"expert bow_gain: must be a finite number, got {self.bow_gain!r}")
         if not (isinstance(self.neighbours, int) and 0 <= self.neighbours < self.config.lidar.sectors // 2):
             raise ValueError(f"expert neighbours: must be an integer in [0, sectors / 2), got {self.neighbours!r}")
+        if not (isinstance(self.slow_range_m, (int, float)) and math.isfinite(self.slow_range_m)
+                and self.slow_range_m >= 0):  # fmt: skip
+            raise ValueError(f"expert slow_range_m: must be a finite number >= 0 (0: never), got {self.slow_range_m!r}")
+        if not (0.0 <= self.slow_thrust <= 1.0):
+            raise ValueError(f"expert slow_thrust: must be in [0, 1] (fraction of the bound), got {self.slow_thrust!r}")
         if not (0.0 <= self.thrust <= 1.0):
             raise ValueError(f"expert thrust: must be in [0, 1] (fraction of the bound), got {self.thrust!r}")
         if not (-1.0 <= self.reverse_thrust <= 0.0):
@@ -106,6 +118,10 @@ class GapFollower:
         out = np.empty((n, 3 if cfg.uses_bow else 2))
         out[:, 0] = self.thrust * cfg.thrust_max
         out[:, 1] = 0.5 * (a_lo + a_hi) - 0.5 * (a_hi - a_lo) * steer
+        if self.slow_range_m > 0:  # blocked and near: slow down (the bow unit turns better at low speed)
+            ahead_clear = clear[:, [n_sec // 2 - 1, n_sec // 2]].min(axis=1)
+            slow = ~direct_free & (ahead_clear < self.slow_range_m)
+            out[:, 0] = np.where(slow, self.slow_thrust * cfg.thrust_max, out[:, 0])
         if cfg.uses_reverse:
             ahead = lidar[:, [n_sec // 2 - 1, n_sec // 2]].min(axis=1)
             out[:, 0] = np.where(ahead < self.stop_range_m, self.reverse_thrust * cfg.thrust_max, out[:, 0])
