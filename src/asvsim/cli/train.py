@@ -33,7 +33,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="training recipe (default dagger: imitation of the scripted teacher, the shipped agents' recipe)",
     )  # fmt: skip
     p.add_argument("--env", default="asvsim/PortNavigation-v0", help="environment id (asvsim/PortNavigation-*-v0)")
-    p.add_argument("--timesteps", type=int, default=None, help="total env steps (default: the recipe's)")
+    p.add_argument(
+        "--timesteps", type=int, default=None, help="total env steps (default: the recipe's; unused by dagger)"
+    )
     p.add_argument("--n-envs", type=int, default=None, help="environments in the batch (default: the recipe's)")
     p.add_argument("--seed", type=int, default=0, help="seed of the training run")
     p.add_argument("--out", default="runs/port_navigation", help="output directory")

@@ -47,8 +47,8 @@ from asvsim.envs.episode import eval_world_seeds
 from asvsim.envs.vector import PortNavigationVectorEnv
 
 ALGOS = ("crossq", "ppo", "sac")
-#: `asvsim train --algo` choices: the algorithms and the imitation-only recipe.
-RECIPE_NAMES = ("dagger", "ppo", "crossq", "sac")
+#: columns of a run's progress.csv (one row per finished training episode).
+CURVE_COLUMNS = ("timesteps", "wall_s", "return", "length", "success", "collision")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -243,6 +243,11 @@ def train(
         model = cls("MlpPolicy", vn, seed=seed, device=device, verbose=0, **kwargs)
     wall0 = float(prev.get("train_wall_s", 0.0))
     t0 = time.time() - wall0
+    meta = {
+        "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
+        "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()}, "action_scaling": "unit",
+        "norm_reward": rc.norm_reward, "lidar_features": "log1p" if rc.lidar_log else "raw",
+    }  # fmt: skip
     imitation_stats: dict[str, Any] | None = prev.get("imitation")
     warmup = 0
     if resume is None and rc.imitation is not None and imitation_iterations != 0:
@@ -252,30 +257,20 @@ def train(
             rows_.append([steps_, round(wall_, 2), round(ret_, 3), length_, int(succ_), int(coll_)])
 
         imitation_stats = _warm_start(model, vn, rc, variant, seed, imitation_iterations, log, _episode)
-        if not rc.fine_tune:
+        if not rc.fine_tune:  # imitation only: the warm-started policy is the result
             with curve_path.open("w", newline="") as f:
                 w = csv.writer(f)
-                w.writerow(["timesteps", "wall_s", "return", "length", "success", "collision"])
+                w.writerow(CURVE_COLUMNS)
                 w.writerows(rows_)
             wall = time.time() - t0
-            _save(model, vn, ckpt, {
-                "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
-                "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()},
-                "action_scaling": "unit", "lidar_features": "log1p" if rc.lidar_log else "raw",
-                "imitation": imitation_stats, "timesteps": int(imitation_stats["env_steps"]), "train_wall_s": wall,
-            })  # fmt: skip
-            log(f"imitation: {imitation_stats['env_steps']} env steps in {wall / 60:.1f} min -> {ckpt}.zip")
+            steps_done = int(imitation_stats["env_steps"])
+            _save(model, vn, ckpt, dict(meta, imitation=imitation_stats, timesteps=steps_done, train_wall_s=wall))
+            log(f"imitation: {steps_done} env steps in {wall / 60:.1f} min -> {ckpt}.zip")
             plot_curves(curve_path, out / "curves.png")
             return ckpt
-        _save(model, vn, out / "imitation", {"algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant,
-              "action_scaling": "unit", "lidar_features": "log1p" if rc.lidar_log else "raw",
-              "imitation": imitation_stats, "timesteps": 0, "train_wall_s": time.time() - t0})  # fmt: skip
+        _save(model, vn, out / "imitation",
+              dict(meta, imitation=imitation_stats, timesteps=0, train_wall_s=time.time() - t0))  # fmt: skip
         warmup = rc.critic_warmup_rollouts
-    meta = {
-        "algo": rc.algo, "recipe": recipe, "env_id": env_id, "variant": variant, "n_envs": n, "seed": seed,
-        "device": device, "hyperparameters": {k: str(v) for k, v in kwargs.items()}, "action_scaling": "unit",
-        "norm_reward": rc.norm_reward, "lidar_features": "log1p" if rc.lidar_log else "raw",
-    }  # fmt: skip
     if imitation_stats is not None:
         meta["imitation"] = imitation_stats
     if resume is not None:
@@ -286,7 +281,7 @@ def train(
             super().__init__()
             self.f = curve_path.open("w", newline="")
             self.w = csv.writer(self.f)
-            self.w.writerow(["timesteps", "wall_s", "return", "length", "success", "collision"])
+            self.w.writerow(CURVE_COLUMNS)
             self.w.writerows(head_rows)
             self.last_save = time.time()
             self.recent: list[tuple[float, bool]] = []
