@@ -10,9 +10,9 @@ import pytest
 
 from asvsim.envs.config import PortNavConfig, WorldSpec, config_for
 from asvsim.envs.expert import GapFollower
-from asvsim.envs.imitation import dagger, from_env_action
+from asvsim.envs.imitation import dagger
 from asvsim.envs.observation import N_KINEMATIC
-from asvsim.envs.sb3 import to_env_action, unit_box
+from asvsim.envs.sb3 import from_env_action, to_env_action, unit_box
 from asvsim.envs.vector import PortNavigationVectorEnv
 
 

@@ -40,7 +40,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asvsim.envs.config import PortNavConfig
+from asvsim.envs.config import PortNavConfig, _finite, _int
+from asvsim.envs.observation import sector_index
 
 #: settings of the teacher in the bow action kinds: the best of 21 random settings on training
 #: worlds 1000-1024 x 6 episodes (thrust 0.85 there), with the thrust then lowered to 0.7 of the
@@ -69,25 +70,16 @@ class GapFollower:
 
     def __post_init__(self) -> None:
         for name in ("safe_range_m", "gain", "fov_deg", "block_cost"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"expert {name}: must be a finite number > 0, got {v!r}")
-        stop = self.stop_range_m
-        if not (isinstance(stop, (int, float)) and math.isfinite(stop) and stop >= 0):
-            raise ValueError(f"expert stop_range_m: must be a finite number >= 0 (0: never back), got {stop!r}")
-        if not (isinstance(self.bow_gain, (int, float)) and math.isfinite(self.bow_gain)):
-            raise ValueError(f"expert bow_gain: must be a finite number, got {self.bow_gain!r}")
-        if not (isinstance(self.neighbours, int) and 0 <= self.neighbours < self.config.lidar.sectors // 2):
-            raise ValueError(f"expert neighbours: must be an integer in [0, sectors / 2), got {self.neighbours!r}")
-        if not (isinstance(self.slow_range_m, (int, float)) and math.isfinite(self.slow_range_m)
-                and self.slow_range_m >= 0):  # fmt: skip
-            raise ValueError(f"expert slow_range_m: must be a finite number >= 0 (0: never), got {self.slow_range_m!r}")
-        if not (0.0 <= self.slow_thrust <= 1.0):
-            raise ValueError(f"expert slow_thrust: must be in [0, 1] (fraction of the bound), got {self.slow_thrust!r}")
-        if not (0.0 <= self.thrust <= 1.0):
-            raise ValueError(f"expert thrust: must be in [0, 1] (fraction of the bound), got {self.thrust!r}")
-        if not (-1.0 <= self.reverse_thrust <= 0.0):
-            raise ValueError(f"expert reverse_thrust: must be in [-1, 0] (fraction), got {self.reverse_thrust!r}")
+            _finite(f"expert {name}", getattr(self, name), 0.0, lo_open=True)
+        for name in ("stop_range_m", "slow_range_m"):  # 0: never
+            _finite(f"expert {name}", getattr(self, name), 0.0)
+        _finite("expert bow_gain", self.bow_gain)
+        _int("expert neighbours", self.neighbours, 0)
+        if self.neighbours >= self.config.lidar.sectors // 2:
+            raise ValueError(f"expert neighbours: must be < sectors / 2, got {self.neighbours!r}")
+        for name in ("thrust", "slow_thrust"):  # fractions of the thrust bound
+            _finite(f"expert {name}", getattr(self, name), 0.0, 1.0)
+        _finite("expert reverse_thrust", self.reverse_thrust, -1.0, 0.0)
 
     @classmethod
     def for_task(cls, config: PortNavConfig) -> GapFollower:
@@ -106,7 +98,7 @@ class GapFollower:
         for k in range(1, self.neighbours + 1):
             clear = np.minimum(clear, np.minimum(np.roll(lidar, k, axis=1), np.roll(lidar, -k, axis=1)))
         bearing = obs[:, 9]
-        own = np.clip(((bearing + math.pi) // width).astype(int), 0, n_sec - 1)
+        own = sector_index(bearing, n_sec)
         direct_free = np.take_along_axis(clear, own[:, None], axis=1)[:, 0] >= self.safe_range_m
         blocked = np.clip(self.safe_range_m - clear, 0.0, None) / self.safe_range_m
         cost = np.abs(centres[None, :] - bearing[:, None]) + self.block_cost * blocked
@@ -118,12 +110,13 @@ class GapFollower:
         out = np.empty((n, 3 if cfg.uses_bow else 2))
         out[:, 0] = self.thrust * cfg.thrust_max
         out[:, 1] = 0.5 * (a_lo + a_hi) - 0.5 * (a_hi - a_lo) * steer
+        dead_ahead = [n_sec // 2 - 1, n_sec // 2]  # the two sectors either side of the bow
         if self.slow_range_m > 0:  # blocked and near: slow down (the bow unit turns better at low speed)
-            ahead_clear = clear[:, [n_sec // 2 - 1, n_sec // 2]].min(axis=1)
+            ahead_clear = clear[:, dead_ahead].min(axis=1)
             slow = ~direct_free & (ahead_clear < self.slow_range_m)
             out[:, 0] = np.where(slow, self.slow_thrust * cfg.thrust_max, out[:, 0])
         if cfg.uses_reverse:
-            ahead = lidar[:, [n_sec // 2 - 1, n_sec // 2]].min(axis=1)
+            ahead = lidar[:, dead_ahead].min(axis=1)
             out[:, 0] = np.where(ahead < self.stop_range_m, self.reverse_thrust * cfg.thrust_max, out[:, 0])
         if cfg.uses_bow:
             out[:, 2] = np.clip(self.bow_gain * target, -1.0, 1.0) * cfg.bow_max

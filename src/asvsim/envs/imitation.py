@@ -27,14 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from asvsim.envs.sb3 import agent_features, to_env_action
+from asvsim.envs.sb3 import agent_features, from_env_action, to_env_action
 from asvsim.envs.vector import PortNavigationVectorEnv
-
-
-def from_env_action(low: np.ndarray, high: np.ndarray, a_env: np.ndarray) -> np.ndarray:
-    """Inverse of `asvsim.envs.sb3.to_env_action`: environment actions onto [-1, 1] (clipped)."""
-    a = 2.0 * (np.asarray(a_env, dtype=np.float64) - low) / (high - low) - 1.0
-    return np.clip(a, -1.0, 1.0).astype(np.float32)
 
 
 def _fit_actor(policy: Any, x: np.ndarray, y: np.ndarray, epochs: int, batch: int, lr: float,

@@ -112,10 +112,6 @@ def _algo_class(algo: str) -> Any:
 
 def variant_of(env_id: str) -> str:
     """The task variant (`asvsim.envs.config.VARIANTS` key) of a port-navigation id."""
-    return _variant(env_id)
-
-
-def _variant(env_id: str) -> str:
     if env_id not in PORT_NAVIGATION_IDS:
         raise ValueError(f"env: must be one of {', '.join(PORT_NAVIGATION_IDS)}, got {env_id!r}")
     return PORT_NAVIGATION_IDS[env_id]
@@ -180,7 +176,7 @@ def train(
     if recipe not in recipes:
         raise ValueError(f"recipe: must be one of {', '.join(recipes)}, got {recipe!r}")
     rc = recipes[recipe]
-    variant = _variant(env_id)
+    variant = variant_of(env_id)
     n = rc.n_envs if n_envs is None else n_envs
     if isinstance(n, bool) or not isinstance(n, int) or n < 1:
         raise ValueError(f"n_envs: must be an integer >= 1, got {n!r}")
@@ -218,7 +214,8 @@ def train(
     out.mkdir(parents=True, exist_ok=True)
     done0 = int(prev.get("timesteps", 0))
     env_seed = seed + done0
-    venv = VecMonitor(Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=env_seed, lidar_log=rc.lidar_log))
+    agent_env = Sb3VecEnv(PortNavigationVectorEnv(n, variant=variant), seed=env_seed, lidar_log=rc.lidar_log)
+    venv = VecMonitor(agent_env)
     vn = VecNormalize(
         venv, norm_obs=True, norm_reward=rc.norm_reward, clip_obs=10.0, gamma=float(rc.kwargs.get("gamma", 0.99))
     )
@@ -256,7 +253,8 @@ def train(
         def _episode(steps_: int, wall_: float, ret_: float, length_: int, succ_: bool, coll_: bool) -> None:
             rows_.append([steps_, round(wall_, 2), round(ret_, 3), length_, int(succ_), int(coll_)])
 
-        imitation_stats = _warm_start(model, vn, rc, variant, seed, imitation_iterations, log, _episode)
+        imitation_stats = _warm_start(model, vn, rc, variant, agent_env.lidar_start, seed, imitation_iterations,
+                                      log, _episode)  # fmt: skip
         if not rc.fine_tune:  # imitation only: the warm-started policy is the result
             with curve_path.open("w", newline="") as f:
                 w = csv.writer(f)
@@ -336,10 +334,13 @@ def _freeze_actor(policy: Any, frozen: bool) -> None:
 
 
 def _warm_start(
-    model: Any, vn: Any, rc: Recipe, variant: str, seed: int, iterations: int | None,
+    model: Any, vn: Any, rc: Recipe, variant: str, lidar_start: int | None, seed: int, iterations: int | None,
     log: Callable[[str], None], episode_log: Callable[..., None] | None = None,
 ) -> dict[str, Any]:  # fmt: skip
-    """DAgger from the `GapFollower` teacher (`asvsim.envs.imitation`), then the log-std reset."""
+    """DAgger from the `GapFollower` teacher (`asvsim.envs.imitation`), then the log-std reset.
+
+    `lidar_start` is the agent's feature layout (`Sb3VecEnv.lidar_start`), used for the student too.
+    """
     import dataclasses
 
     import torch
@@ -353,11 +354,7 @@ def _warm_start(
     teacher_kw = kw.pop("teacher", {})
     if iterations is not None:
         kw["iterations"] = iterations
-    cfg = config_for(variant)
-    lidar_start = cfg.lidar.sectors if rc.lidar_log else None
-    if lidar_start is not None:
-        lidar_start = model.observation_space.shape[0] - cfg.lidar.sectors
-    teacher = dataclasses.replace(GapFollower.for_task(cfg), **teacher_kw)
+    teacher = dataclasses.replace(GapFollower.for_task(config_for(variant)), **teacher_kw)
     stats = dagger(model, vn, teacher, variant=variant, seed=seed + 7919, lidar_start=lidar_start, log=log,
                    episode_log=episode_log, **kw)  # fmt: skip
     with torch.no_grad():
@@ -444,7 +441,7 @@ def evaluate(
     """
     if worlds < 1 or episodes < 1:
         raise ValueError(f"worlds and episodes: must be >= 1, got {worlds}, {episodes}")
-    variant = _variant(env_id)
+    variant = variant_of(env_id)
     seeds = eval_world_seeds(worlds)
     venv = PortNavigationVectorEnv(worlds, variant=variant, world_seeds=[(s,) for s in seeds])
     obs, _ = venv.reset(seed=seed)
@@ -492,7 +489,7 @@ def evaluate_checkpoint(
 
     model, meta = load_checkpoint(path, device)
     norm = normalizer(meta)
-    cfg = config_for(_variant(meta["env_id"]))
+    cfg = config_for(variant_of(meta["env_id"]))
     obs_space, env_space = spaces_for(cfg)
     unit = meta.get("action_scaling") == "unit"
     lidar_start = obs_space.shape[0] - cfg.lidar.sectors if meta.get("lidar_features") == "log1p" else None

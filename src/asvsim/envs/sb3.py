@@ -47,6 +47,12 @@ def to_env_action(space: spaces.Box, a_unit: np.ndarray) -> np.ndarray:
     return (space.low + 0.5 * (a + 1.0) * (space.high - space.low)).astype(np.float32)
 
 
+def from_env_action(low: np.ndarray, high: np.ndarray, a_env: np.ndarray) -> np.ndarray:
+    """Inverse of `to_env_action`: environment actions in [low, high] onto [-1, 1] (clipped)."""
+    a = 2.0 * (np.asarray(a_env, dtype=np.float64) - low) / (high - low) - 1.0
+    return np.clip(a, -1.0, 1.0).astype(np.float32)
+
+
 class Sb3VecEnv(VecEnv):
     """SB3 view of a `PortNavigationVectorEnv`.
 
