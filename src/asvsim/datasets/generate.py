@@ -30,6 +30,10 @@ Layout of DIR (frame k is named `{k:06d}`):
 Crash safety: each file is written atomically (`asvsim.datasets.io.atomic_write`); a frame counts as
 done when its labels JSON exists, and a resumed run re-makes the frames that are not done (their
 files come out identical) and re-merges the summary files.
+
+The output folder must be new, empty, or a dataset made by this writer (`asvsim.datasets.folder`):
+any other folder is refused before anything is written, only the layout's files are listed in the
+manifest, and only files the writer made are ever removed.
 """
 
 from __future__ import annotations
@@ -45,13 +49,13 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 
+from asvsim.datasets.folder import check_out_dir, dataset_files, remove_frames_from, remove_own_temporaries
 from asvsim.datasets.io import (
     atomic_write,
     atomic_write_json,
     encode_npz,
     encode_ply,
     encode_png,
-    remove_temporaries,
     sha256_file,
 )
 from asvsim.datasets.scenarios import load_scenario
@@ -566,6 +570,15 @@ def _finite(x: float) -> float | None:
 _WORLDS: dict[str, DatasetWorld] = {}
 
 
+def _is_dataset_config(d: dict) -> bool:
+    """True if `d` (a parsed config.json) is a dataset config of ours."""
+    try:
+        DatasetConfig.from_json(d)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
 def _world_for(cfg_json: str) -> DatasetWorld:
     if cfg_json not in _WORLDS:
         _WORLDS.clear()
@@ -672,10 +685,10 @@ def generate_dataset(
     """
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_out_dir(out_dir, _is_dataset_config)
     cfg_path = out / "config.json"
-    if cfg_path.exists():
+    resumed = cfg_path.exists()
+    if resumed:
         old = json.loads(cfg_path.read_text())
         diff = sorted(k for k in set(old) | set(cfg.to_json()) if k != "frames" and old.get(k) != cfg.to_json().get(k))
         if diff:
@@ -683,7 +696,12 @@ def generate_dataset(
                 f"{out} holds a dataset made with other arguments ({', '.join(diff)} differ); "
                 "use another --out or the same arguments"
             )
-    remove_temporaries(out)
+    # Build the world before writing anything: a config that cannot be made leaves no trace.
+    _world_for(json.dumps(cfg.to_json(), sort_keys=True))
+    out.mkdir(parents=True, exist_ok=True)
+    if resumed:
+        remove_own_temporaries(out)
+        remove_frames_from(out, cfg.frames)
     atomic_write_json(cfg_path, cfg.to_json())
     cfg_json = json.dumps(cfg.to_json(), sort_keys=True)
     todo = [k for k in range(cfg.frames) if not frame_done(out, k)]
@@ -769,11 +787,7 @@ def merge_dataset(cfg: DatasetConfig, out_dir: str | os.PathLike) -> dict:
     atomic_write(out / "segmentation_colormap_list.csv", ("\n".join(rows) + "\n").encode())
     from asvsim import __version__
 
-    files = {}
-    for p in sorted(out.rglob("*")):
-        rel = p.relative_to(out).as_posix()
-        if p.is_file() and rel != "manifest.json" and not p.name.startswith("."):
-            files[rel] = sha256_file(p)
+    files = {rel: sha256_file(out / rel) for rel in dataset_files(out) if rel != "manifest.json"}
     manifest = {
         "format": FORMAT,
         "asvsim_version": __version__,

@@ -2,8 +2,8 @@
 
 `atomic_write(path, data)` writes to a temporary file in the same folder, flushes and fsyncs it and
 renames it over `path`, so a reader (or a resumed run) sees either the old file, or the complete new
-one, never a half-written file. Temporary names start with `.tmp-` and are removed by
-`remove_temporaries()` when a run resumes.
+one, never a half-written file. Temporary names are `.tmp-<name>.<pid>`; a resumed dataset removes
+its own leftovers (`asvsim.datasets.folder.remove_own_temporaries`), never anyone else's.
 
 `encode_png()` is a small PNG encoder (zlib level 3 by default, PNG "Up" filter on every row) whose bytes are a
 pure function of the pixels (no timestamps, no metadata), so equal images give equal files.
@@ -38,17 +38,6 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
 def atomic_write_json(path: str | os.PathLike, obj: object) -> None:
     """Atomically write `obj` as canonical JSON (sorted keys, 1-space indent, trailing newline)."""
     atomic_write(path, (json.dumps(obj, sort_keys=True, indent=1) + "\n").encode())
-
-
-def remove_temporaries(root: str | os.PathLike) -> int:
-    """Delete leftover temporary files under `root` (from a killed run); returns how many."""
-    n = 0
-    for dirpath, _dirs, files in os.walk(root):
-        for f in files:
-            if f.startswith(TMP_PREFIX):
-                os.remove(os.path.join(dirpath, f))
-                n += 1
-    return n
 
 
 def sha256_file(path: str | os.PathLike) -> str:

@@ -3,11 +3,14 @@
 Like the original client, the TCP connection is opened lazily on the first call, calls are
 synchronous, message ids start at 0 and wrap after 2**30, and an error answer raises `RpcError`
 whose ``str()`` is the server's message. One `RpcClient` may be shared by threads (calls are
-serialised by a lock).
+serialised by a lock). A connection that the server closed while it was idle (the server's idle
+timeout, or its slot given to a new client) is noticed before the next request is sent and opened
+again, so that request is never lost.
 """
 
 from __future__ import annotations
 
+import select
 import socket
 import threading
 from typing import Any
@@ -50,6 +53,8 @@ class RpcClient:
         self._lock = threading.Lock()
 
     def _connect(self) -> socket.socket:
+        if self._sock is not None and _closed_by_peer(self._sock):
+            self._drop()
         if self._sock is None:
             last: OSError | None = None
             for _ in range(5):
@@ -124,3 +129,16 @@ class RpcClient:
         if self._sock is not None:
             self._sock.close()
             self._sock = None
+
+
+def _closed_by_peer(sock: socket.socket) -> bool:
+    """True if the peer has closed `sock` (readable, and a peek reads the end of the stream)."""
+    try:
+        readable, _, _ = select.select([sock], [], [], 0)
+        if not readable:
+            return False
+        return sock.recv(1, socket.MSG_PEEK) == b""
+    except (BlockingIOError, InterruptedError):
+        return False
+    except OSError:
+        return True

@@ -153,22 +153,77 @@ def pack_notification(method: str, params: list[Any] | tuple[Any, ...]) -> bytes
     return pack([NOTIFICATION, method, list(params)])
 
 
-def new_unpacker(max_buffer_size: int) -> msgpack.Unpacker:
+#: Most msgpack objects (arrays, maps and their elements) one request may decode to by default.
+#: The largest legitimate requests (a path or a point plot of some thousand Vector3r) stay far
+#: below; the cap bounds a request's decoded size to some tens of MB whatever its bytes.
+DEFAULT_MAX_REQUEST_OBJECTS = 1 << 18
+
+
+class TooManyObjects(ValueError):
+    """A request decodes to more objects than the server allows."""
+
+
+class ObjectBudget:
+    """Counts the objects decoded for one message and stops the decoder past a limit.
+
+    The unpacker calls `on_list` / `on_map` for every decoded array / map; each counts as one
+    object plus its elements. Together with the unpacker's per-container length cap (the same
+    limit, checked at the header before anything is allocated) a message never holds more than
+    about twice `limit` objects, however its bytes are arranged.
+    """
+
+    def __init__(self, limit: int) -> None:
+        self.limit = int(limit)
+        self.count = 0
+
+    def reset(self) -> None:
+        """Start counting a new message."""
+        self.count = 0
+
+    def _add(self, n: int) -> None:
+        self.count += 1 + n
+        if self.count > self.limit:
+            raise TooManyObjects(
+                f"request decodes to more than {self.limit} msgpack objects (arrays, maps and elements); "
+                "send smaller requests"
+            )
+
+    def on_list(self, items: list[Any]) -> list[Any]:
+        """`list_hook` of the unpacker."""
+        self._add(len(items))
+        return items
+
+    def on_map(self, pairs: dict[Any, Any]) -> dict[Any, Any]:
+        """`object_hook` of the unpacker."""
+        self._add(len(pairs))
+        return pairs
+
+
+def new_unpacker(max_buffer_size: int, budget: ObjectBudget | None = None) -> msgpack.Unpacker:
     """A streaming unpacker: str as str, bin as bytes, map keys str/bin only, buffer capped.
 
     str/bin lengths are not limited here (the caller caps the bytes it feeds, so an oversized
-    blob is reported as an oversized request); array/map lengths are capped by the buffer size
-    (an element takes at least one byte), which stops hostile headers from allocating.
+    blob is reported as an oversized request). Without a `budget`, array/map lengths are capped by
+    the buffer size (an element takes at least one byte), which stops hostile headers from
+    allocating; with one, each array/map is capped at `budget.limit` elements and every decoded
+    container is counted against it (`TooManyObjects` past the limit; call `budget.reset()`
+    after each message).
     """
+    hooks: dict[str, Any] = {}
+    cap_array, cap_map = max_buffer_size, max_buffer_size // 2
+    if budget is not None:
+        cap_array = cap_map = min(max_buffer_size, budget.limit)
+        hooks = {"list_hook": budget.on_list, "object_hook": budget.on_map}
     return msgpack.Unpacker(
         raw=False,
         max_buffer_size=max_buffer_size,
         strict_map_key=True,
         max_str_len=2**31 - 1,
         max_bin_len=2**31 - 1,
-        max_array_len=max_buffer_size,
-        max_map_len=max_buffer_size // 2,
+        max_array_len=cap_array,
+        max_map_len=cap_map,
         max_ext_len=max_buffer_size,
+        **hooks,
     )
 
 

@@ -6,6 +6,17 @@ request never affects another: a handler's exception becomes rpclib's error stri
 is not msgpack closes only that connection, and an oversized request is answered with an error
 (when its id can be read) before its connection is closed.
 
+No peer can lock others out or exhaust memory:
+
+* a request whose decoding would create more than `max_request_objects` msgpack objects (arrays,
+  maps and their elements) is refused, so a 16 MiB request of empty arrays cannot grow the
+  server by a gigabyte;
+* a request that has started arriving must be complete within `request_timeout_s` (slow peers);
+* a connection that sends nothing for `idle_timeout_s` is closed (0 disables);
+* when all `max_connections` slots are taken, a new client takes the slot of the connection that
+  was least recently active (unless it is running a request at that moment), so a crowd of idle
+  connections never refuses a new client. The published clients reconnect on their next call.
+
 Binds 127.0.0.1 unless told otherwise.
 """
 
@@ -13,6 +24,7 @@ from __future__ import annotations
 
 import inspect
 import logging
+import math
 import socket
 import threading
 import time
@@ -37,6 +49,21 @@ class _Binding:
     arity: int
 
 
+@dataclass
+class _Peer:
+    """Book-keeping of one connection (times from `time.monotonic`, s)."""
+
+    sock: socket.socket
+    last_active_s: float
+    message_started_s: float | None = None  # first byte of an incomplete request
+    running: bool = False  # a handler is running for it
+    evicted: bool = False
+
+
+#: How often a connection thread wakes up to check its deadlines, s.
+_POLL_S = 0.25
+
+
 def _arity(func: Callable[..., Any]) -> int:
     params = inspect.signature(func).parameters.values()
     return sum(1 for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD))
@@ -50,7 +77,12 @@ class RpcServer:
         port: TCP port; 0 picks a free ephemeral port (see `address` after `start`).
         max_request_bytes: largest request accepted (bytes); larger ones get an error.
         max_response_bytes: largest response sent (bytes); larger ones become an error answer.
-        max_connections: connections served at once; more are closed on accept.
+        max_connections: connections served at once; at the limit a new client replaces the
+            least recently active connection that is not running a request.
+        max_request_objects: most msgpack objects one request may decode to (arrays, maps and
+            their elements, counted as they are decoded); more is refused.
+        idle_timeout_s: a connection silent for this long is closed, s (0 disables).
+        request_timeout_s: a request must arrive whole within this time of its first byte, s.
     """
 
     def __init__(
@@ -61,20 +93,34 @@ class RpcServer:
         max_request_bytes: int = protocol.DEFAULT_MAX_REQUEST_BYTES,
         max_response_bytes: int = protocol.DEFAULT_MAX_RESPONSE_BYTES,
         max_connections: int = 64,
+        max_request_objects: int = protocol.DEFAULT_MAX_REQUEST_OBJECTS,
+        idle_timeout_s: float = 600.0,
+        request_timeout_s: float = 30.0,
     ) -> None:
         if not 0 <= int(port) <= 65535:
             raise ValueError(f"port must be in [0, 65535], got {port}")
         if max_request_bytes < 1024 or max_response_bytes < 1024:
             raise ValueError("max_request_bytes and max_response_bytes must be >= 1024")
+        if not 1 <= int(max_connections) <= 4096:
+            raise ValueError(f"max_connections must be in [1, 4096], got {max_connections}")
+        if not 64 <= int(max_request_objects) <= 2**24:
+            raise ValueError(f"max_request_objects must be in [64, 2**24], got {max_request_objects}")
+        if not (math.isfinite(idle_timeout_s) and idle_timeout_s >= 0):
+            raise ValueError(f"idle_timeout_s must be >= 0 s (0 disables), got {idle_timeout_s}")
+        if not (math.isfinite(request_timeout_s) and request_timeout_s > 0):
+            raise ValueError(f"request_timeout_s must be > 0 s, got {request_timeout_s}")
         self.host = host
         self.port = int(port)
         self.max_request_bytes = int(max_request_bytes)
         self.max_response_bytes = int(max_response_bytes)
         self.max_connections = int(max_connections)
+        self.max_request_objects = int(max_request_objects)
+        self.idle_timeout_s = float(idle_timeout_s)
+        self.request_timeout_s = float(request_timeout_s)
         self._methods: dict[str, _Binding] = {}
         self._listener: socket.socket | None = None
         self._accept_thread: threading.Thread | None = None
-        self._connections: set[socket.socket] = set()
+        self._connections: dict[socket.socket, _Peer] = {}
         self._conn_lock = threading.Lock()
         self._stopped = threading.Event()
 
@@ -133,11 +179,13 @@ class RpcServer:
         with self._conn_lock:
             conns = list(self._connections)
         for conn in conns:
-            try:
-                conn.shutdown(socket.SHUT_RDWR)
-            except OSError:
-                pass
-            conn.close()
+            _shutdown(conn)
+
+    @property
+    def connection_count(self) -> int:
+        """Connections open now."""
+        with self._conn_lock:
+            return len(self._connections)
 
     def __enter__(self) -> RpcServer:
         self.start()
@@ -155,33 +203,72 @@ class RpcServer:
                 continue
             except OSError:
                 break
+            now = time.monotonic()
+            victim: _Peer | None = None
             with self._conn_lock:
+                if len(self._connections) >= self.max_connections:
+                    victim = self._least_recently_active()
+                    if victim is not None:
+                        victim.evicted = True
+                        del self._connections[victim.sock]
                 full = len(self._connections) >= self.max_connections
                 if not full:
-                    self._connections.add(conn)
+                    peer = _Peer(conn, now)
+                    self._connections[conn] = peer
+            if victim is not None:
+                log.info("rpc: %d connections open; closing the least recently active one", self.max_connections)
+                _shutdown(victim.sock)
             if full:
-                log.warning("rpc: too many connections (%d); closing a new one", self.max_connections)
+                log.warning("rpc: %d connections all running requests; closing a new one", self.max_connections)
                 conn.close()
                 continue
             conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-            threading.Thread(target=self._serve_connection, args=(conn,), name="rpc-conn", daemon=True).start()
+            conn.settimeout(_POLL_S)
+            threading.Thread(target=self._serve_connection, args=(peer,), name="rpc-conn", daemon=True).start()
+
+    def _least_recently_active(self) -> _Peer | None:
+        """The open connection that was active longest ago and is not running a request (lock held)."""
+        idle = [p for p in self._connections.values() if not p.running]
+        return min(idle, key=lambda p: p.last_active_s) if idle else None
+
+    def _expired(self, peer: _Peer, now: float) -> str | None:
+        """Why a connection that sent nothing in the last poll is to be closed, if it is."""
+        if peer.message_started_s is not None:
+            if now - peer.message_started_s > self.request_timeout_s:
+                return f"a request did not arrive whole within {self.request_timeout_s:g} s"
+            return None
+        if self.idle_timeout_s > 0 and now - peer.last_active_s > self.idle_timeout_s:
+            return f"idle for more than {self.idle_timeout_s:g} s"
+        return None
 
     # ---- one connection --------------------------------------------------------------------
 
-    def _serve_connection(self, conn: socket.socket) -> None:
-        unpacker = protocol.new_unpacker(self.max_request_bytes)
+    def _serve_connection(self, peer: _Peer) -> None:
+        conn = peer.sock
+        budget = protocol.ObjectBudget(self.max_request_objects)
+        unpacker = protocol.new_unpacker(self.max_request_bytes, budget)
         fed = 0  # bytes fed into the unpacker
         boundary = 0  # offset where the message being received starts
-        head = b""  # first bytes of the message being received (for oversize answers)
+        head = b""  # first bytes of the message being received (for error answers)
         try:
-            while not self._stopped.is_set():
+            while not self._stopped.is_set() and not peer.evicted:
                 try:
                     data = conn.recv(1 << 16)
+                except TimeoutError:
+                    why = self._expired(peer, time.monotonic())
+                    if why is not None:
+                        log.info("rpc: closing a connection: %s", why)
+                        break
+                    continue
                 except OSError:
                     break
                 if not data:
                     break
+                now = time.monotonic()
+                peer.last_active_s = now
                 pending = fed - boundary
+                if pending == 0:
+                    peer.message_started_s = now
                 if pending + len(data) > self.max_request_bytes:
                     self._reject_oversized(conn, head if pending else data, pending + len(data))
                     self._drain(conn)
@@ -191,22 +278,45 @@ class RpcServer:
                 try:
                     for msg in unpacker:
                         boundary = unpacker.tell()
-                        if not self._handle(conn, msg):
-                            return
+                        budget.reset()
+                        peer.running = True
+                        try:
+                            if not self._handle(conn, msg):
+                                return
+                        finally:
+                            peer.running = False
+                            peer.last_active_s = time.monotonic()
                 except (msgpack.FormatError, msgpack.StackError, ValueError) as exc:
-                    log.info("rpc: closing a connection that sent malformed msgpack (%s)", exc)
+                    self._reject_undecodable(conn, head if pending else data, exc)
                     break
                 remaining = fed - boundary
                 if remaining == 0:
                     head = b""
+                    peer.message_started_s = None
                 elif remaining <= len(data):
                     head = data[len(data) - remaining :][:256]
+                    if remaining < len(data):
+                        peer.message_started_s = now  # a new message began inside this chunk
                 elif len(head) < 256:
                     head = head + data[: 256 - len(head)]
+                if peer.message_started_s is not None and now - peer.message_started_s > self.request_timeout_s:
+                    log.info("rpc: closing a connection: a request took more than %g s", self.request_timeout_s)
+                    break
         finally:
             with self._conn_lock:
-                self._connections.discard(conn)
+                if self._connections.get(conn) is peer:
+                    del self._connections[conn]
             conn.close()
+
+    def _reject_undecodable(self, conn: socket.socket, head: bytes, exc: Exception) -> None:
+        """Answer a request that cannot be decoded (too many objects, a container longer than
+        allowed, malformed msgpack) when its id can be read, then close the connection."""
+        msgid, method = protocol.peek_request_header(head)
+        log.info("rpc: closing a connection whose request cannot be decoded (%s)", exc)
+        if msgid is not None:
+            what = f"request cannot be decoded: {exc}"
+            self._send(conn, protocol.pack_response(msgid, protocol.exception_error(method, "?", what), None))
+            self._drain(conn)
 
     def _reject_oversized(self, conn: socket.socket, head: bytes, size: int) -> None:
         msgid, method = protocol.peek_request_header(head)
@@ -229,8 +339,11 @@ class RpcServer:
             pass
 
     def _send(self, conn: socket.socket, payload: bytes) -> bool:
+        """Send an answer; a peer that does not read it within `request_timeout_s` is dropped."""
         try:
+            conn.settimeout(self.request_timeout_s)
             conn.sendall(payload)
+            conn.settimeout(_POLL_S)
         except OSError:
             return False
         return True
@@ -293,3 +406,11 @@ class RpcServer:
         except Exception as exc:  # noqa: BLE001 - the server must survive any handler failure
             log.exception("rpc: %s failed", method)
             return protocol.exception_error(method, len(params), f"{type(exc).__name__}: {exc}"), None
+
+
+def _shutdown(conn: socket.socket) -> None:
+    """Shut a socket down both ways (its serving thread then sees the end and closes it)."""
+    try:
+        conn.shutdown(socket.SHUT_RDWR)
+    except OSError:
+        pass

@@ -17,7 +17,6 @@ from __future__ import annotations
 import copy
 import logging
 import math
-import re
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -30,6 +29,7 @@ import numpy as np
 from asvsim import __version__
 from asvsim.rpc import structs
 from asvsim.rpc.clock import ClockMode, SimClock
+from asvsim.rpc.names import compile_pattern, match_names
 from asvsim.rpc.server import MethodError, RpcServer
 from asvsim.rpc.settings import SensorType, Settings, VehicleSettings, default_settings
 from asvsim.rpc.structs import decode_value
@@ -44,8 +44,6 @@ MIN_CLIENT_VERSION = 3
 GRAVITY = 9.80665
 #: Most pixels one simGetImages call may ask for (all requests together).
 MAX_IMAGE_PIXELS = 4096 * 4096
-#: Longest regex accepted by simListSceneObjects.
-MAX_REGEX_LEN = 1000
 #: Largest |coordinate| a pose may have, m.
 MAX_POSITION_M = 1.0e6
 #: Largest wind force (N), current (m/s) and wind speed (m/s) accepted.
@@ -1028,15 +1026,10 @@ class VesselService:
 
     def simListSceneObjects(self, name_regex: Any) -> list[str]:  # noqa: N802
         pattern = _arg("str", name_regex, "name_regex")
-        if len(pattern) > MAX_REGEX_LEN:
-            raise ValueError(f"name_regex must be at most {MAX_REGEX_LEN} characters")
-        try:
-            rx = re.compile(pattern)
-        except re.error as exc:
-            raise ValueError(f"name_regex is not a valid regular expression: {exc}") from exc
+        compile_pattern(pattern)  # a bad pattern is refused before the lock is taken
         with self.lock:
             names = [o.name for o in self.sim.all_objects()]
-        return [n for n in names if rx.fullmatch(n)]
+        return match_names(pattern, names)
 
     def simListInstanceSegmentationObjects(self) -> list[str]:  # noqa: N802
         """Names in segmentation-id order (object i has colour row i of the colour map)."""
