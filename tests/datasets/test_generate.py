@@ -13,19 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from render_check import needs_egl
 
 from asvsim.datasets.generate import DatasetConfig, generate_dataset
 from asvsim.datasets.io import encode_png, sha256_file
 
-try:
-    import moderngl
-
-    moderngl.create_standalone_context(backend="egl").release()
-    HAVE_EGL = True
-except Exception:  # pragma: no cover
-    HAVE_EGL = False
-
-pytestmark = pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")
+pytestmark = needs_egl
 
 ARGS = [
     "--scenario",

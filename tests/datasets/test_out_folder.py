@@ -10,20 +10,11 @@ import sys
 from pathlib import Path
 
 import pytest
+from render_check import needs_egl
 
 from asvsim.datasets.folder import DatasetFolderError, check_out_dir, remove_own_temporaries
 from asvsim.datasets.generate import DatasetConfig, generate_dataset
 from asvsim.datasets.io import sha256_file
-
-try:
-    import moderngl
-
-    moderngl.create_standalone_context(backend="egl").release()
-    HAVE_EGL = True
-except Exception:  # pragma: no cover
-    HAVE_EGL = False
-
-needs_egl = pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")
 
 SMALL = {"scenario": "pcg:3:4", "seed": 5, "width": 64, "height": 48, "traffic": 1, "buoys": 2}
 

@@ -41,7 +41,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
@@ -58,7 +58,9 @@ from asvsim.datasets.io import (
     encode_png,
     sha256_file,
 )
+from asvsim.datasets.merge import write_coco, write_nav_csv
 from asvsim.datasets.scenarios import load_scenario
+from asvsim.datasets.workers import MAX_WORKERS, connect_ray, count_done, run_local, run_ray, todo_chunks
 from asvsim.sensors.camera import (
     SEG_OBJECT_OFFSET,
     CameraConfig,
@@ -77,6 +79,21 @@ POSE_MODES = ("random", "path")
 FRAME_FILES = ("rgb", "depth", "segmentation", "instance", "semantic")
 RADAR_RANGE_M = 400.0
 RADAR_IMAGE_PX = 512
+#: Allowed ranges of the integer fields. Frames are named with six digits; a frame's traffic is
+#: placed by rejection in the camera's view; buoys are kept 6 m apart.
+INT_LIMITS = {
+    "frames": (1, 1_000_000),
+    "traffic": (0, 50),
+    "buoys": (0, 1000),
+    "width": (1, 8192),
+    "height": (1, 8192),
+}
+#: Upper limits of the positive float fields (s, m/s, m).
+FLOAT_LIMITS = {"frame_dt_s": 3600.0, "speed_mps": 50.0, "visibility_m": 1.0e6}
+#: Buoys are placed at least this far apart, m.
+BUOY_SPACING_M = 6.0
+#: Density at which random sequential placement of discs saturates (about 0.547).
+_RSA_JAMMING = 0.547
 
 
 def _class_names() -> list[str]:
@@ -133,20 +150,20 @@ class DatasetConfig:
     def __post_init__(self) -> None:
         object.__setattr__(self, "box_classes", tuple(self.box_classes))
         object.__setattr__(self, "camera", resolve_camera_name(self.camera))
-        ints = {"frames": 1, "traffic": 0, "buoys": 0, "width": 1, "height": 1}
-        for name, lo in ints.items():
+        for name, (lo, hi) in INT_LIMITS.items():
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or v < lo:
-                raise ValueError(f"dataset {name} must be an integer >= {lo}, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+                raise ValueError(f"dataset {name} must be an integer in [{lo}, {hi}], got {v!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise ValueError(f"dataset seed must be an integer >= 0, got {self.seed!r}")
         if self.poses not in POSE_MODES:
             raise ValueError(f"dataset poses must be one of {POSE_MODES}, got {self.poses!r}")
         if not 0.0 < self.fov_deg < 180.0:
             raise ValueError(f"dataset fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
-        for name in ("frame_dt_s", "speed_mps", "visibility_m"):
-            if not getattr(self, name) > 0:
-                raise ValueError(f"dataset {name} must be > 0, got {getattr(self, name)!r}")
+        for name, hi in FLOAT_LIMITS.items():
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= hi:
+                raise ValueError(f"dataset {name} must be in (0, {hi:g}], got {v!r}")
         if not 0.0 <= self.time_of_day_h < 24.0:
             raise ValueError(f"dataset time_of_day_h must be in [0, 24) hours, got {self.time_of_day_h!r}")
         if self.camera not in {c.name for c in default_vessel_cameras()}:
@@ -233,18 +250,31 @@ class DatasetWorld:
         water = scene.free_water(0.0)
         rng_b = np.random.default_rng(np.random.SeedSequence([cfg.seed, 1]))
         inner = water.buffer(-3.0)
-        buoys, placed = [], []
+        capacity = int(_RSA_JAMMING * inner.area / (math.pi * (0.5 * BUOY_SPACING_M) ** 2))
+        if cfg.buoys > capacity:
+            raise ValueError(
+                f"dataset buoys: the free water of {cfg.scenario!r} holds about {capacity} buoys "
+                f"{BUOY_SPACING_M:g} m apart, got {cfg.buoys}"
+            )
+        buoys = []
+        placed = np.empty((0, 2))
         for j in range(cfg.buoys):
             for _ in range(20):
                 p = _sample_in(inner, rng_b)
                 if p is None:
                     break
-                if all(np.hypot(*(p - q)) > 6.0 for q in placed):
-                    placed.append(p)
+                d = p - placed
+                if np.all(np.hypot(d[:, 0], d[:, 1]) > BUOY_SPACING_M):
+                    placed = np.vstack([placed, p])
                     buoys.append(
                         SceneObject(0, f"Buoy_{j:02d}", SemanticClass.BUOY, _circle(p, 0.5), z_top=-1.4, z_bottom=0.8)
                     )
                     break
+        if len(buoys) < cfg.buoys:
+            raise ValueError(
+                f"dataset buoys: placed only {len(buoys)} of {cfg.buoys} buoys {BUOY_SPACING_M:g} m apart in "
+                f"the free water of {cfg.scenario!r}; ask for fewer"
+            )
         scene = scene.with_objects(buoys)
         self.scene = scene
         n = len(scene.objects)
@@ -614,56 +644,6 @@ def frame_done(out_dir: str | os.PathLike, k: int) -> bool:
     return os.path.exists(os.path.join(out_dir, "labels", f"{k:06d}.json"))
 
 
-def _chunks(items: list[int], size: int) -> list[list[int]]:
-    return [items[i : i + size] for i in range(0, len(items), size)]
-
-
-def _init_local_worker() -> None:
-    """One rasteriser thread per worker process (Mesa llvmpipe), unless the user set it: the
-    processes already use the cores. The images do not depend on the thread count."""
-    os.environ.setdefault("LP_NUM_THREADS", "1")
-
-
-def _run_local(
-    cfg_json: str, out: str, todo: list[int], workers: int, chunk: int, progress: Callable[[int], None]
-) -> None:
-    if workers <= 1:
-        for c in _chunks(todo, chunk):
-            progress(len(make_frames(cfg_json, out, c)))
-        return
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor, as_completed
-
-    with ProcessPoolExecutor(
-        max_workers=workers, mp_context=mp.get_context("spawn"), initializer=_init_local_worker
-    ) as ex:
-        futs = [ex.submit(make_frames, cfg_json, out, c) for c in _chunks(todo, chunk)]
-        for f in as_completed(futs):
-            progress(len(f.result()))
-
-
-def _run_ray(
-    cfg_json: str, out: str, todo: list[int], address: str, chunk: int, progress: Callable[[int], None]
-) -> None:
-    try:
-        import ray
-    except ImportError as exc:
-        raise ValueError("--ray needs the Ray package: pip install 'asvsim[ray]'") from exc
-    if not ray.is_initialized():
-        if address in ("local", ""):
-            ray.init(include_dashboard=False, log_to_driver=False)
-        else:
-            ray.init(address=address, include_dashboard=False, log_to_driver=False)
-    task = ray.remote(render_frames)
-    pending = [task.remote(cfg_json, c) for c in _chunks(todo, chunk)]
-    while pending:
-        ready, pending = ray.wait(pending, num_returns=1)
-        frames = ray.get(ready[0])
-        for files in frames:
-            write_frame(out, files)
-        progress(len(frames))
-
-
 def generate_dataset(
     cfg: DatasetConfig,
     out_dir: str | os.PathLike,
@@ -678,13 +658,15 @@ def generate_dataset(
         cfg: what to make.
         out_dir: the dataset folder; if it holds a dataset of the same config (frames may differ),
             the missing frames are made and the summary files re-merged.
-        workers: local processes (>= 1) when `ray_address` is None.
+        workers: local processes (1 to 256) when `ray_address` is None.
         ray_address: run the frame chunks as Ray tasks on this cluster ("local" starts one here).
         chunk: frames per task.
         progress_bar: show a tqdm bar on stderr.
     """
-    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
+        raise ValueError(f"dataset workers must be an integer in [1, {MAX_WORKERS}], got {workers!r}")
+    if isinstance(chunk, bool) or not isinstance(chunk, int) or not 1 <= chunk <= 1024:
+        raise ValueError(f"dataset chunk must be an integer in [1, 1024] frames, got {chunk!r}")
     out = check_out_dir(out_dir, _is_dataset_config)
     cfg_path = out / "config.json"
     resumed = cfg_path.exists()
@@ -698,29 +680,32 @@ def generate_dataset(
             )
     # Build the world before writing anything: a config that cannot be made leaves no trace.
     _world_for(json.dumps(cfg.to_json(), sort_keys=True))
+    if ray_address is not None:
+        connect_ray(ray_address)
     out.mkdir(parents=True, exist_ok=True)
     if resumed:
         remove_own_temporaries(out)
         remove_frames_from(out, cfg.frames)
     atomic_write_json(cfg_path, cfg.to_json())
     cfg_json = json.dumps(cfg.to_json(), sort_keys=True)
-    todo = [k for k in range(cfg.frames) if not frame_done(out, k)]
+    done = count_done(out, cfg.frames)
     bar = None
     if progress_bar:
         from tqdm import tqdm
 
-        bar = tqdm(total=cfg.frames, initial=cfg.frames - len(todo), unit="frame", desc="dataset")
+        bar = tqdm(total=cfg.frames, initial=done, unit="frame", desc="dataset")
 
     def progress(n: int) -> None:
         if bar is not None:
             bar.update(n)
 
     try:
-        if todo:
+        if done < cfg.frames:
+            chunks = todo_chunks(lambda k: frame_done(out, k), cfg.frames, chunk)
             if ray_address is not None:
-                _run_ray(cfg_json, str(out), todo, ray_address, chunk, progress)
+                run_ray(render_frames, lambda files: write_frame(out, files), cfg_json, chunks, ray_address, progress)
             else:
-                _run_local(cfg_json, str(out), todo, workers, chunk, progress)
+                run_local(make_frames, cfg_json, str(out), chunks, workers, progress)
     finally:
         if bar is not None:
             bar.close()
@@ -732,55 +717,15 @@ def merge_dataset(cfg: DatasetConfig, out_dir: str | os.PathLike) -> dict:
     per-frame files; deterministic, so re-merging after a crash gives the same bytes."""
     out = Path(out_dir)
     cls_names = _class_names()
-    images, anns = [], []
-    nav = [
-        "frame,time_s,x_n,y_n,psi_rad,u_mps,v_mps,r_radps,latitude_deg,longitude_deg,altitude_m,"
-        "gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z"
+    info = {"description": f"asvsim dataset of {cfg.scenario}", "version": FORMAT}
+    categories = [
+        {"id": int(c), "name": c.name.lower(), "supercategory": "object"}
+        for c in SemanticClass
+        if c.name.lower() in cfg.box_classes
     ]
-    for k in range(cfg.frames):
-        lab = json.loads((out / "labels" / f"{k:06d}.json").read_text())
-        images.append(
-            {
-                "id": k + 1,
-                "file_name": lab["image"]["file_name"],
-                "width": lab["image"]["width"],
-                "height": lab["image"]["height"],
-            }
-        )
-        for b in lab["boxes"]:
-            x1, y1, x2, y2 = b["bbox_xyxy"]
-            anns.append(
-                {
-                    "id": len(anns) + 1,
-                    "image_id": k + 1,
-                    "category_id": b["class_id"],
-                    "bbox": [x1, y1, x2 - x1 + 1, y2 - y1 + 1],
-                    "area": b["area_px"],
-                    "iscrowd": 0,
-                    "segmentation": b["rle"],
-                    "attributes": {"name": b["name"], "distance_m": b["distance_m"]},
-                }
-            )
-        e = lab["ego"]
-        row = [float(lab["time_s"])] + e["eta_n"] + e["nu_b"]
-        nv = lab.get("nav")
-        if nv is not None:
-            row += [nv["latitude_deg"], nv["longitude_deg"], nv["altitude_m"]]
-            row += nv["imu_angular_velocity_b"] + nv["imu_linear_acceleration_b"]
-        nav.append(",".join([str(k)] + [repr(float(x)) for x in row]))
-    coco = {
-        "info": {"description": f"asvsim dataset of {cfg.scenario}", "version": FORMAT},
-        "images": images,
-        "annotations": anns,
-        "categories": [
-            {"id": int(c), "name": c.name.lower(), "supercategory": "object"}
-            for c in SemanticClass
-            if c.name.lower() in cfg.box_classes
-        ],
-    }
-    atomic_write_json(out / "annotations" / "coco.json", coco)
+    write_coco(out, cfg.frames, info, categories)
+    write_nav_csv(out, cfg.frames)
     atomic_write(out / "yolo" / "classes.txt", ("\n".join(cls_names) + "\n").encode())
-    atomic_write(out / "nav.csv", ("\n".join(nav) + "\n").encode())
     seg = segmentation_names(_world_for(json.dumps(cfg.to_json(), sort_keys=True)).objects)
     cmap = segmentation_colormap(len(seg))
     rows = ["ObjectName,R,G,B"] + [f"{n},{c[0]},{c[1]},{c[2]}" for n, c in zip(seg, cmap.tolist(), strict=True)]
