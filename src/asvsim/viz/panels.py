@@ -1,0 +1,72 @@
+"""The panels of the composite: camera image, radar PPI and the HUD text."""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from PIL import Image, ImageDraw, ImageFont
+
+from asvsim.viz import palette
+from asvsim.viz.frame import FrameInputs
+
+
+@lru_cache(maxsize=8)
+def font(size_px: int) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
+    """Pillow's bundled font at `size_px` (no system fonts needed)."""
+    return ImageFont.load_default(size=size_px)
+
+
+def fit(image: np.ndarray, width: int, height: int) -> Image.Image:
+    """`image` scaled to fit in width x height (aspect kept), centred on the panel colour."""
+    src = Image.fromarray(np.ascontiguousarray(image))
+    scale = min(width / src.width, height / src.height)
+    w, h = max(1, int(src.width * scale)), max(1, int(src.height * scale))
+    out = Image.new("RGB", (width, height), palette.PANEL)
+    out.paste(src.convert("RGB").resize((w, h), Image.Resampling.BILINEAR), ((width - w) // 2, (height - h) // 2))
+    return out
+
+
+def radar_panel(radar: np.ndarray | None, size_px: int) -> Image.Image:
+    """The radar display (echo strength in green on black, radar at the centre), with range rings."""
+    if radar is None:
+        img = Image.new("RGB", (size_px, size_px), palette.PANEL)
+        ImageDraw.Draw(img).text((8, 8), "no radar", fill=palette.TEXT, font=font(14))
+        return img
+    r = np.asarray(radar)
+    if r.ndim == 2:  # scale the float image down first (box filter), then colour the small one
+        small = Image.fromarray(np.ascontiguousarray(r, dtype=np.float32), mode="F")
+        scale = min(size_px / small.width, size_px / small.height)
+        w, h = max(1, int(small.width * scale)), max(1, int(small.height * scale))
+        v = np.clip(np.nan_to_num(np.asarray(small.resize((w, h), Image.Resampling.BOX))), 0.0, 1.0)
+        rgb = (v[..., None] * np.asarray(palette.RADAR_ECHO, np.float32)).astype(np.uint8)
+    else:
+        rgb = r[..., :3].astype(np.uint8)
+    img = fit(rgb, size_px, size_px)
+    draw = ImageDraw.Draw(img)
+    c = size_px / 2
+    for k in (1, 2, 3, 4):
+        rr = c * k / 4
+        draw.ellipse([c - rr, c - rr, c + rr, c + rr], outline=(40, 80, 40))
+    draw.text((6, 4), "radar", fill=palette.TEXT, font=font(13))
+    return img
+
+
+def hud_lines(frame: FrameInputs) -> list[str]:
+    """The HUD text: time, speed over ground, heading, commands, collision, notes."""
+    psi_deg = math.degrees(float(frame.ego_eta_n[2])) % 360.0
+    lines = [
+        f"{frame.ego_name}",
+        f"t    {frame.time_s:8.1f} s",
+        f"SOG  {frame.speed_over_ground_mps:8.2f} m/s  ({frame.speed_over_ground_mps / 0.514444:.1f} kn)",
+        f"HDG  {psi_deg:8.1f} deg",
+        f"ROT  {math.degrees(float(frame.ego_nu_b[2])):8.2f} deg/s",
+        f"pos  N {frame.ego_eta_n[0]:.1f}  E {frame.ego_eta_n[1]:.1f} m",
+    ]
+    for k, (thrust, angle) in enumerate(frame.commands[:4]):
+        lines.append(f"cmd{k}  thrust {thrust:.2f}  angle {angle:.2f}")
+    if frame.collided:
+        lines.append("COLLISION")
+    lines += [f"{k}: {v}" for k, v in frame.notes.items()]
+    return lines
