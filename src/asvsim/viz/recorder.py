@@ -1,15 +1,17 @@
-"""Recording a video of a simulated run: `SimVideoRecorder` draws the composite of a `Simulator`
-at a fixed simulated frame rate and writes it to an MP4.
+"""Recording a simulated run: `RunRecorder` samples a `Simulator` at a fixed simulated rate and
+hands each sample (`Capture`) to its sinks: a video (`VideoSink`), an MCAP file
+(`asvsim.viz.mcap_sink.McapSink`), a Rerun recording (`asvsim.viz.rerun_sink.RerunSink`).
 
-    rec = SimVideoRecorder(sim, "out/run.mp4", fps=10)
+    rec = RunRecorder(sim, [VideoSink(sim.scene, "out/run.mp4", fps=10)], rate_hz=10)
     while running:
-        sim.step(rec.steps_to_next_frame())   # or any step count; capture() draws when due
+        sim.step(rec.steps_to_next_frame())   # or any step count; capture() records when due
         rec.capture()
     rec.close()
 
-Frames are due every 1 / fps simulated seconds from the time the recorder was made; the ego's
-trail is kept (decimated to one point per frame), and the LiDAR / radar / camera panels show the
-latest data of the ego's attached sensors of those kinds, if any.
+Samples are due every 1 / rate_hz simulated seconds from the time the recorder was made; the
+ego's trail is kept (one point per sample, the last `TRAIL_FRAMES`), and the latest data of the
+ego's attached LiDAR, radar, camera and GNSS sensors go with each sample. The recorder reads the
+simulator through its public API only and changes nothing in it.
 """
 
 from __future__ import annotations
@@ -17,50 +19,215 @@ from __future__ import annotations
 import math
 import os
 from collections import deque
-from collections.abc import Mapping
-from typing import Any
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Protocol
 
 import numpy as np
 
 from asvsim.viz.composite import Compositor
-from asvsim.viz.frame import from_simulator
+from asvsim.viz.frame import FrameInputs, from_simulator
 from asvsim.viz.topdown import View
-from asvsim.viz.video import VideoWriter
+from asvsim.viz.video import VideoWriter, check_fps
+from asvsim.world.scene import Scene
 
-#: Longest trail kept, frames.
+#: Longest trail kept, samples.
 TRAIL_FRAMES = 2000
+
+
+@dataclass(frozen=True)
+class Capture:
+    """One sample of a run: the frame to draw and the ego's sensor data of that moment.
+
+    Attributes:
+        frame: what the pictures show.
+        lidar: the latest `LidarData` of the ego, or None.
+        radar: the latest `RadarData`, or None.
+        cameras: the latest `CameraData` per camera name.
+        gnss: the latest GNSS data (latitude_deg, longitude_deg, altitude_m fields), or None.
+        events: things that happened since the last sample ("collision with X", ...).
+    """
+
+    frame: FrameInputs
+    lidar: Any = None
+    radar: Any = None
+    cameras: Mapping[str, Any] = field(default_factory=dict)
+    gnss: Any = None
+    events: tuple[str, ...] = ()
+
+
+class NewData:
+    """Remembers which sensor data objects a sink has already recorded (a sensor keeps its last
+    data between updates, so each scan is recorded once, with the first sample after it)."""
+
+    def __init__(self) -> None:
+        self._last: dict[str, Any] = {}
+
+    def __call__(self, key: str, data: Any) -> bool:
+        """True if `data` (not None) was not seen under `key` before."""
+        if data is None or self._last.get(key) is data:
+            return False
+        self._last[key] = data
+        return True
+
+
+class Sink(Protocol):
+    """Where captures go."""
+
+    def write(self, capture: Capture) -> None:
+        """Record one capture."""
+
+    def close(self) -> None:
+        """Finish the output."""
 
 
 def _latest(sensor: Any) -> Any:
     try:
         return sensor.data
-    except Exception:  # noqa: BLE001 - a sensor without data yet draws nothing
+    except Exception:  # noqa: BLE001 - a sensor without data yet records nothing
         return None
 
 
 def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
-    """The latest LiDAR, radar and camera data of the ego's attached sensors (absent kinds: None)."""
+    """The latest data of the ego's attached sensors by kind: lidar, radar, cameras, gnss."""
     from asvsim.sensors.lidar_data import LidarData
     from asvsim.sensors.radar_data import RadarData
 
-    out: dict[str, Any] = {"lidar": None, "radar": None, "camera_rgb": None}
+    out: dict[str, Any] = {"lidar": None, "radar": None, "cameras": {}, "gnss": None}
     for sensor in sim.sensors(ego).values():
         data = _latest(sensor)
-        if isinstance(data, LidarData) and out["lidar"] is None:
-            out["lidar"] = data
-        elif isinstance(data, RadarData) and out["radar"] is None:
-            out["radar"] = data
-        elif isinstance(data, Mapping) and out["camera_rgb"] is None:
-            for cap in data.values():
-                rgb = getattr(cap, "rgb", None)
-                if rgb is not None:
-                    out["camera_rgb"] = rgb
-                    break
+        if data is None:
+            continue
+        if isinstance(data, LidarData):
+            out["lidar"] = out["lidar"] or data
+        elif isinstance(data, RadarData):
+            out["radar"] = out["radar"] or data
+        elif isinstance(data, Mapping):
+            out["cameras"].update({k: v for k, v in data.items() if getattr(v, "rgb", None) is not None})
+        elif hasattr(data, "latitude_deg") and out["gnss"] is None:
+            out["gnss"] = data
     return out
 
 
-class SimVideoRecorder:
-    """Writes the composite of `sim` to `path` every 1 / fps simulated seconds.
+class RunRecorder:
+    """Samples `sim` every 1 / rate_hz simulated seconds into `sinks`.
+
+    Args:
+        sim: the simulator (read only).
+        sinks: where the captures go (closed by `close`).
+        ego: the vessel described (default: the first).
+        rate_hz: samples per simulated second, 1 to 120.
+        waypoints_n: (W, 2) waypoints to draw (default: the simulator's goal, if any).
+    """
+
+    def __init__(
+        self,
+        sim: Any,
+        sinks: Sequence[Sink],
+        *,
+        ego: str | None = None,
+        rate_hz: float = 10.0,
+        waypoints_n: np.ndarray | None = None,
+    ) -> None:
+        self.sim = sim
+        self.ego = ego if ego is not None else sim.vessel_names[0]
+        if self.ego not in sim.vessel_names:
+            raise ValueError(f"recording ego {self.ego!r} is not a vessel; vessels: {list(sim.vessel_names)}")
+        self.period_s = 1.0 / check_fps(rate_hz)
+        self.sinks = list(sinks)
+        self.waypoints_n = waypoints_n
+        self.captures = 0
+        self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_FRAMES)
+        self._next_s = float(sim.time_s)
+        self._collided = False
+
+    def steps_to_next_frame(self) -> int:
+        """Physics steps until the next sample is due (at least 1)."""
+        left = self._next_s - float(self.sim.time_s)
+        return max(1, int(math.ceil(left / float(self.sim.physics_dt) - 1e-9)))
+
+    def capture(self, *, plan_n: np.ndarray | None = None, notes: Mapping[str, str] | None = None) -> bool:
+        """Record a sample if one is due; returns True if it did."""
+        t = float(self.sim.time_s)
+        if t + 1e-9 < self._next_s:
+            return False
+        st = self.sim.vessel_state(self.ego)
+        self._trail.append((float(st.eta_n[0]), float(st.eta_n[1])))
+        data = sensor_data(self.sim, self.ego)
+        first_camera = next(iter(data["cameras"].values()), None)
+        frame = from_simulator(
+            self.sim,
+            self.ego,
+            trail_n=np.asarray(self._trail),
+            waypoints_n=self.waypoints_n,
+            plan_n=plan_n,
+            lidar=data["lidar"],
+            radar=data["radar"],
+            camera_rgb=None if first_camera is None else first_camera.rgb,
+            notes=notes,
+        )
+        events: tuple[str, ...] = ()
+        if frame.collided and not self._collided:
+            events = (f"collision of {self.ego} with {self.sim.collision_info(self.ego).object_name}",)
+        self._collided = frame.collided
+        cap = Capture(frame, data["lidar"], data["radar"], data["cameras"], data["gnss"], events)
+        for sink in self.sinks:
+            sink.write(cap)
+        self.captures += 1
+        while self._next_s <= t + 1e-9:
+            self._next_s += self.period_s
+        return True
+
+    def close(self) -> None:
+        """Close every sink."""
+        for sink in self.sinks:
+            sink.close()
+
+
+class VideoSink:
+    """Draws each capture's composite into an MP4 (plays at `fps`: real time when it equals the
+    recorder's rate).
+
+    Args:
+        scene: the world.
+        path: the .mp4 file.
+        fps: video frame rate, 1 to 120.
+        size: picture (width, height), px.
+        view: map view, "scene" or "follow".
+        detail_span_m: side of the detail map around the ego, m.
+        png_dir: also write PNG frames there.
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        path: str | os.PathLike,
+        *,
+        fps: float = 10.0,
+        size: tuple[int, int] = (1280, 720),
+        view: View = "scene",
+        detail_span_m: float = 120.0,
+        png_dir: str | os.PathLike | None = None,
+    ) -> None:
+        self.compositor = Compositor(scene, size, view=view, detail_span_m=detail_span_m)
+        self.writer = VideoWriter(path, fps, size, png_dir=png_dir)
+
+    @property
+    def frames(self) -> int:
+        """Frames written so far."""
+        return self.writer.frames
+
+    def write(self, capture: Capture) -> None:
+        """Append the capture's composite."""
+        self.writer.write(self.compositor.compose(capture.frame))
+
+    def close(self) -> None:
+        """Finish the video file."""
+        self.writer.close()
+
+
+class SimVideoRecorder(RunRecorder):
+    """A `RunRecorder` with one `VideoSink`: the composite of `sim` every 1 / fps simulated seconds.
 
     Args:
         sim: the simulator (read only).
@@ -85,52 +252,16 @@ class SimVideoRecorder:
         png_dir: str | os.PathLike | None = None,
         waypoints_n: np.ndarray | None = None,
     ) -> None:
-        self.sim = sim
-        self.ego = ego if ego is not None else sim.vessel_names[0]
-        if self.ego not in sim.vessel_names:
-            raise ValueError(f"video ego {self.ego!r} is not a vessel; vessels: {list(sim.vessel_names)}")
-        length = float(sim.vessel_params(self.ego).length_m)
-        self.compositor = Compositor(sim.scene, size, view=view, detail_span_m=max(40.0, 20.0 * length))
-        self.writer = VideoWriter(path, fps, size, png_dir=png_dir)
-        self.period_s = 1.0 / self.writer.fps
-        self.waypoints_n = waypoints_n
-        self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_FRAMES)
-        self._next_s = float(sim.time_s)
+        name = ego if ego is not None else sim.vessel_names[0]
+        if name not in sim.vessel_names:
+            raise ValueError(f"recording ego {name!r} is not a vessel; vessels: {list(sim.vessel_names)}")
+        length = float(sim.vessel_params(name).length_m)
+        self.video = VideoSink(
+            sim.scene, path, fps=fps, size=size, view=view, detail_span_m=max(40.0, 20.0 * length), png_dir=png_dir
+        )
+        super().__init__(sim, [self.video], ego=ego, rate_hz=fps, waypoints_n=waypoints_n)
 
     @property
     def frames(self) -> int:
         """Frames written so far."""
-        return self.writer.frames
-
-    def steps_to_next_frame(self) -> int:
-        """Physics steps until the next frame is due (at least 1)."""
-        left = self._next_s - float(self.sim.time_s)
-        return max(1, int(math.ceil(left / float(self.sim.physics_dt) - 1e-9)))
-
-    def capture(self, *, plan_n: np.ndarray | None = None, notes: Mapping[str, str] | None = None) -> bool:
-        """Draw and write a frame if one is due; returns True if it did."""
-        t = float(self.sim.time_s)
-        if t + 1e-9 < self._next_s:
-            return False
-        st = self.sim.vessel_state(self.ego)
-        self._trail.append((float(st.eta_n[0]), float(st.eta_n[1])))
-        data = sensor_data(self.sim, self.ego)
-        frame = from_simulator(
-            self.sim,
-            self.ego,
-            trail_n=np.asarray(self._trail),
-            waypoints_n=self.waypoints_n,
-            plan_n=plan_n,
-            lidar=data["lidar"],
-            radar=data["radar"],
-            camera_rgb=data["camera_rgb"],
-            notes=notes,
-        )
-        self.writer.write(self.compositor.compose(frame))
-        while self._next_s <= t + 1e-9:
-            self._next_s += self.period_s
-        return True
-
-    def close(self) -> None:
-        """Finish the video file."""
-        self.writer.close()
+        return self.video.frames
