@@ -99,7 +99,7 @@ def _dataset(out: Path, mode: str) -> dict[str, Any]:
 
 
 def _rl(out: Path, mode: str) -> dict[str, Any]:
-    from asvsim.envs.rl import CHECKPOINT_DIR, evaluate_checkpoint
+    from asvsim.rl.training import CHECKPOINT_DIR, evaluate_checkpoint
 
     ckpts = sorted(CHECKPOINT_DIR.glob("*.zip"))
     if not ckpts:

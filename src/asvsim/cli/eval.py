@@ -8,7 +8,7 @@ from pathlib import Path
 
 
 def _run(args: argparse.Namespace) -> int:
-    from asvsim.envs.rl import default_checkpoint, evaluate_checkpoint, plot_curves
+    from asvsim.rl.training import default_checkpoint, evaluate_checkpoint, plot_curves
 
     if args.worlds < 1 or args.episodes < 1:
         raise ValueError(f"--worlds and --episodes must be >= 1, got {args.worlds}, {args.episodes}")
@@ -16,12 +16,12 @@ def _run(args: argparse.Namespace) -> int:
         if args.checkpoint:
             raise ValueError("--expert and --checkpoint: give one of them")
         from asvsim.envs.config import config_for
-        from asvsim.envs.expert import GapFollower
-        from asvsim.envs.rl import evaluate, variant_of
+        from asvsim.rl.expert import GapFollower
+        from asvsim.rl.training import evaluate, variant_of
 
         teacher = GapFollower.for_task(config_for(variant_of(args.env)))
         res = evaluate(teacher, env_id=args.env, worlds=args.worlds, episodes=args.episodes, seed=args.seed)
-        res["policy"] = "GapFollower.for_task (asvsim.envs.expert)"
+        res["policy"] = "GapFollower.for_task (asvsim.rl.expert)"
     else:
         res = evaluate_checkpoint(
             args.checkpoint or default_checkpoint(), worlds=args.worlds, episodes=args.episodes, seed=args.seed,

@@ -7,7 +7,7 @@ import math
 
 
 def _run(args: argparse.Namespace) -> int:
-    from asvsim.envs.rl import train
+    from asvsim.rl.training import train
 
     train(
         recipe=args.algo, env_id=args.env, timesteps=args.timesteps, n_envs=args.n_envs, seed=args.seed,

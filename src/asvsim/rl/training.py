@@ -6,10 +6,10 @@ Recipes (`RECIPES`):
   batch 256, replay buffer 5e5, learning starts 5000, train frequency 1, 2.5e6 steps, MLP 2 x 512
   ReLU, observations normalised with running statistics; one environment.
 * `dagger` (the default, and the recipe of the shipped agents): imitation of the scripted
-  `asvsim.envs.expert.GapFollower` teacher by DAgger (`asvsim.envs.imitation`): 12 iterations of
+  `asvsim.rl.expert.GapFollower` teacher by DAgger (`asvsim.rl.imitation`): 12 iterations of
   32 environments x 1000 steps (384 k env steps, ~4 min on one core), the student an SB3 PPO
   policy (MLP 2 x 256) seeing the LiDAR sectors as log(1 + range) (`Recipe.lidar_log`,
-  `asvsim.envs.sb3.agent_features`: at 5-40 m, where buoys are, raw ranges normalised over a
+  `asvsim.rl.sb3.agent_features`: at 5-40 m, where buoys are, raw ranges normalised over a
   spread of hundreds of metres hardly differ). No reinforcement learning step.
 * `ppo`: PPO on the batched vector env (32 environments x 256 steps per update, 10 epochs of
   minibatch 1024, MLP 2 x 256, normalised observations and rewards, learning rate 1e-4), warm-
@@ -21,7 +21,7 @@ Recipes (`RECIPES`):
   and the fine-tuning, see benchmarks/RESULTS.md.
 * `sac`: SAC with the CrossQ network and batch settings (for comparison).
 
-Every recipe acts in the action Box rescaled to [-1, 1] (`asvsim.envs.sb3.to_env_action` maps the
+Every recipe acts in the action Box rescaled to [-1, 1] (`asvsim.rl.sb3.to_env_action` maps the
 policy output onto the environment's Box; the checkpoint records it as `"action_scaling": "unit"`).
 
 A checkpoint is `NAME.zip` (the SB3 model) plus `NAME.json` beside it: algorithm, env id,
@@ -170,7 +170,7 @@ def train(
     from stable_baselines3.common.callbacks import BaseCallback
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-    from asvsim.envs.sb3 import Sb3VecEnv
+    from asvsim.rl.sb3 import Sb3VecEnv
 
     recipes = _recipes()
     if recipe not in recipes:
@@ -337,7 +337,7 @@ def _warm_start(
     model: Any, vn: Any, rc: Recipe, variant: str, lidar_start: int | None, seed: int, iterations: int | None,
     log: Callable[[str], None], episode_log: Callable[..., None] | None = None,
 ) -> dict[str, Any]:  # fmt: skip
-    """DAgger from the `GapFollower` teacher (`asvsim.envs.imitation`), then the log-std reset.
+    """DAgger from the `GapFollower` teacher (`asvsim.rl.imitation`), then the log-std reset.
 
     `lidar_start` is the agent's feature layout (`Sb3VecEnv.lidar_start`), used for the student too.
     """
@@ -346,8 +346,8 @@ def _warm_start(
     import torch
 
     from asvsim.envs.config import config_for
-    from asvsim.envs.expert import GapFollower
-    from asvsim.envs.imitation import dagger
+    from asvsim.rl.expert import GapFollower
+    from asvsim.rl.imitation import dagger
 
     assert rc.imitation is not None
     kw = dict(rc.imitation)
@@ -485,7 +485,7 @@ def evaluate_checkpoint(
     """`evaluate` a saved checkpoint on its own environment id."""
     from asvsim.envs.config import config_for
     from asvsim.envs.port_navigation import spaces_for
-    from asvsim.envs.sb3 import agent_features, to_env_action
+    from asvsim.rl.sb3 import agent_features, to_env_action
 
     model, meta = load_checkpoint(path, device)
     norm = normalizer(meta)

@@ -1,5 +1,5 @@
 """The scripted teacher (`GapFollower`) on hand-built observations and in closed loop, and the DAgger
-warm start (`asvsim.envs.imitation`) on real environments and a real SB3 model."""
+warm start (`asvsim.rl.imitation`) on real environments and a real SB3 model."""
 
 from __future__ import annotations
 
@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from asvsim.envs.config import PortNavConfig, WorldSpec, config_for
-from asvsim.envs.expert import GapFollower
-from asvsim.envs.imitation import dagger
 from asvsim.envs.observation import N_KINEMATIC
-from asvsim.envs.sb3 import from_env_action, to_env_action, unit_box
 from asvsim.envs.vector import PortNavigationVectorEnv
+from asvsim.rl.expert import GapFollower
+from asvsim.rl.imitation import dagger
+from asvsim.rl.sb3 import from_env_action, to_env_action, unit_box
 
 
 def _obs(bearing: float, lidar: np.ndarray | None = None, action_size: int = 2) -> np.ndarray:
@@ -104,7 +104,7 @@ def test_dagger_fits_the_student_to_the_teacher():
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize
 
-    from asvsim.envs.sb3 import Sb3VecEnv
+    from asvsim.rl.sb3 import Sb3VecEnv
 
     vn = VecNormalize(Sb3VecEnv(PortNavigationVectorEnv(2), seed=0))
     model = PPO("MlpPolicy", vn, n_steps=16, batch_size=32, seed=0, device="cpu")
@@ -137,7 +137,7 @@ def test_dagger_fits_the_student_to_the_teacher():
 def test_ppo_recipe_warm_start_freezes_the_actor_during_critic_warmup(tmp_path, monkeypatch):
     import dataclasses
 
-    import asvsim.envs.rl as rl
+    import asvsim.rl.training as rl
 
     full = rl._recipes
 
@@ -170,7 +170,7 @@ def test_dagger_recipe_is_imitation_only(tmp_path, monkeypatch):
     import csv
     import dataclasses
 
-    import asvsim.envs.rl as rl
+    import asvsim.rl.training as rl
 
     full = rl._recipes
 

@@ -3,7 +3,7 @@
 `GapFollower` steers for the active waypoint and, when the LiDAR sees something within
 `safe_range_m` on that bearing, for the free bearing nearest to it instead (a "follow the gap"
 rule on the 36 min-pooled sectors). It is the teacher of the `ppo` recipe's imitation warm start
-(`asvsim.envs.rl`) and a baseline to compare agents with (`asvsim eval --expert`).
+(`asvsim.rl.training`) and a baseline to compare agents with (`asvsim eval --expert`).
 
 Rules, per environment (batched over the leading axis):
 

@@ -27,8 +27,8 @@ from typing import Any
 
 import numpy as np
 
-from asvsim.envs.sb3 import agent_features, from_env_action, to_env_action
 from asvsim.envs.vector import PortNavigationVectorEnv
+from asvsim.rl.sb3 import agent_features, from_env_action, to_env_action
 
 
 def _fit_actor(policy: Any, x: np.ndarray, y: np.ndarray, epochs: int, batch: int, lr: float,

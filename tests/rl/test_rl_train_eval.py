@@ -9,9 +9,9 @@ import pytest
 
 from asvsim.cli.main import main
 from asvsim.envs.episode import EVAL_SEED_BASE, TRAIN_SEED_LIMIT, eval_world_seeds
-from asvsim.envs.rl import evaluate, load_checkpoint, normalizer, train
-from asvsim.envs.sb3 import Sb3VecEnv, agent_features, to_env_action, unit_box
 from asvsim.envs.vector import PortNavigationVectorEnv
+from asvsim.rl.sb3 import Sb3VecEnv, agent_features, to_env_action, unit_box
+from asvsim.rl.training import evaluate, load_checkpoint, normalizer, train
 
 
 @pytest.fixture(scope="module")

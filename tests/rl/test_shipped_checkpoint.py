@@ -7,7 +7,7 @@ import json
 import pytest
 
 from asvsim.cli.main import main
-from asvsim.envs.rl import CHECKPOINT_DIR, default_checkpoint, load_checkpoint
+from asvsim.rl.training import CHECKPOINT_DIR, default_checkpoint, load_checkpoint
 
 
 def test_shipped_checkpoint_is_small_and_carries_its_evaluation():
@@ -45,7 +45,7 @@ def test_every_shipped_checkpoint_loads_and_names_its_env(path):
 
 def test_recorded_evaluation_reproduces_on_its_first_world():
     """The evaluation in the shipped JSON is what `evaluate_checkpoint` gives (world 0, all its episodes)."""
-    from asvsim.envs.rl import evaluate_checkpoint
+    from asvsim.rl.training import evaluate_checkpoint
 
     ckpt = default_checkpoint()
     ev = load_checkpoint(ckpt)[1]["evaluation"]
