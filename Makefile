@@ -7,6 +7,8 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PIP := $(PY) -m pip
 STAMP := $(VENV)/.installed
+# The project's shared folder (DESIGN.md, tools/check_layers.py) lies beside the checkout.
+SHARED ?= ../shared
 
 .PHONY: install run test lint bench apt-deps clean
 
@@ -35,9 +37,15 @@ run: install
 test: install
 	$(PY) -m pytest -q
 
+# ruff (incl. docstring rules), mypy on src/ ([tool.mypy] in pyproject.toml), the layer check, doctests.
 lint: install
 	$(VENV)/bin/ruff check src tests benchmarks examples
-	$(PYTHON) ../shared/tools/check_layers.py src/asvsim
+	$(PY) -m mypy
+	@test -f $(SHARED)/tools/check_layers.py || { \
+	  echo "lint: $(SHARED)/tools/check_layers.py not found (shared/ beside the checkout; or make lint SHARED=DIR)"; \
+	  exit 1; }
+	$(PY) $(SHARED)/tools/check_layers.py src/asvsim
+	$(PY) -m pytest -q -p no:cacheprovider --doctest-modules src/asvsim
 
 bench: install
 	$(VENV)/bin/asvsim bench dynamics --json

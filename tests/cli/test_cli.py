@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import argparse
 import json
 import subprocess
 import sys
 
 import pytest
+
+from asvsim.cli.main import build_parser, main, run_command
 
 ASVSIM = [sys.executable, "-m", "asvsim.cli.main"]
 
@@ -18,13 +21,55 @@ def run(*args: str, check: bool = True) -> subprocess.CompletedProcess:
     return proc
 
 
+def _subcommands(parser: argparse.ArgumentParser, prefix: tuple[str, ...] = ()) -> list[tuple[str, ...]]:
+    """Every (nested) subcommand path of `parser`, read from its registered sub-parsers."""
+    paths: list[tuple[str, ...]] = []
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                paths.append((*prefix, name))
+                paths.extend(_subcommands(sub, (*prefix, name)))
+    return paths
+
+
+SUBCOMMANDS = _subcommands(build_parser())
+
+
 def test_help_lists_every_subcommand() -> None:
     out = run("--help").stdout
-    for name in ("demo", "trial", "bench"):
+    top = [p[0] for p in SUBCOMMANDS if len(p) == 1]
+    assert {"demo", "trial", "bench", "run", "serve", "train", "eval"} <= set(top)
+    for name in top:
         assert name in out
-    trial_help = run("trial", "--help").stdout
-    for name in ("speed", "turning-circle", "zigzag", "run"):
-        assert name in trial_help
+
+
+@pytest.mark.parametrize("path", SUBCOMMANDS, ids=" ".join)
+def test_every_subcommand_has_help(path: tuple[str, ...], capsys) -> None:
+    """`asvsim X --help` (and `asvsim X Y --help`) prints its usage and exits 0, for every registered one."""
+    with pytest.raises(SystemExit) as exit_info:
+        main([*path, "--help"])
+    assert exit_info.value.code == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"usage: asvsim {' '.join(path)}")
+
+
+def test_internal_key_error_is_not_a_user_error() -> None:
+    """A KeyError inside a subcommand is a bug: it propagates (traceback, exit 1), unlike a ValueError (exit 2)."""
+
+    def buggy(args: argparse.Namespace) -> int:
+        return {"a": 1}["b"]
+
+    def bad_value(args: argparse.Namespace) -> int:
+        raise ValueError("thrust: must be in [0, 1], got 2")
+
+    with pytest.raises(KeyError, match="b"):
+        run_command(argparse.Namespace(command="demo", func=buggy))
+    assert run_command(argparse.Namespace(command="demo", func=bad_value)) == 2
+    code = ("import argparse, sys; from asvsim.cli.main import run_command; "
+            "sys.exit(run_command(argparse.Namespace(command='demo', func=lambda a: {}['missing'])))")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 1
+    assert "Traceback" in proc.stderr and "KeyError: 'missing'" in proc.stderr
 
 
 def test_trial_turning_circle_json_and_plot(tmp_path) -> None:

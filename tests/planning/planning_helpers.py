@@ -1,12 +1,6 @@
-"""Helpers of the planning tests (a module with a unique name, so that test files can import it).
-
-Importing it also puts ``benchmarks/`` on ``sys.path`` for the loop reference ``dwa_reference``.
-"""
+"""Helpers of the planning tests (a module with a unique name, so that test files can import it)."""
 
 from __future__ import annotations
-
-import sys
-from pathlib import Path
 
 import numpy as np
 
@@ -14,10 +8,6 @@ from asvsim.planning.channel import ChannelScenario, default_channel
 from asvsim.planning.obstacle_map import ObstacleMap
 
 __all__ = ["ChannelScenario", "default_channel", "radar_like_map"]
-
-BENCHMARKS = Path(__file__).resolve().parents[2] / "benchmarks"
-if str(BENCHMARKS) not in sys.path:
-    sys.path.insert(0, str(BENCHMARKS))
 
 
 def radar_like_map(points: np.ndarray, center: np.ndarray, range_m: float, res: float = 0.5) -> ObstacleMap:

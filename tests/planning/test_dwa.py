@@ -19,8 +19,8 @@ from asvsim.planning.dwa import (
     predict_linear,
     wrap_angle,
 )
+from asvsim.planning.dwa_reference import dwa_control_reference, predict_trajectory
 from asvsim.planning.obstacle_map import ObstacleMap
-from dwa_reference import dwa_control_reference, predict_trajectory
 
 
 def random_state(rng: np.random.Generator, channel: ChannelScenario):

@@ -11,7 +11,7 @@ from asvsim.dynamics import CALM, VesselDynamics
 
 
 def _rate(dyn: VesselDynamics, n: int, nsteps_per_call: int, min_time_s: float = 1.0) -> float:
-    x = dyn.initial_state(n, nu_b=[1.0, 0.0, 0.0])
+    x = dyn.initial_state(n, nu_b=np.array([1.0, 0.0, 0.0]))
     thrust = np.tile([0.8, 0.8], (n, 1))
     angle = np.tile([0.55, 0.5], (n, 1))
     x = dyn.step(x, thrust, angle, CALM, dt=0.01, nsteps=2)  # compile / warm up

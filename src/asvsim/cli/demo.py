@@ -21,10 +21,13 @@ import json
 import time
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from asvsim.dynamics import PhysicsMode
 
 
-def _trials(out: Path, mode: str) -> dict[str, Any]:
+def _trials(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     from asvsim import __version__
     from asvsim.trials import plot_tracks, speed_trial, turning_circle, zigzag
     from asvsim.vessels import get_vessel, list_vessels
@@ -57,7 +60,7 @@ def _trials(out: Path, mode: str) -> dict[str, Any]:
     return {name: {"steady_speed_mps": v["speed"]["steady_speed_mps"]} for name, v in summary["vessels"].items()}
 
 
-def _pcg(out: Path, mode: str) -> dict[str, Any]:
+def _pcg(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     from asvsim.cli.pcg import plot_port
     from asvsim.world.pcg import PortParams, generate_port
 
@@ -69,7 +72,7 @@ def _pcg(out: Path, mode: str) -> dict[str, Any]:
     return {"hash": info["hash"], "length_m": info["length_m"]}
 
 
-def _channel_dwa(out: Path, mode: str) -> dict[str, Any]:
+def _channel_dwa(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     from asvsim.planning.experiment import ChannelRunConfig, run_channel
     from asvsim.planning.outputs import write_outputs
 
@@ -82,7 +85,7 @@ def _channel_dwa(out: Path, mode: str) -> dict[str, Any]:
     return {k: summary[k] for k in keys}
 
 
-def _dataset(out: Path, mode: str) -> dict[str, Any]:
+def _dataset(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     from asvsim.datasets.generate import DatasetConfig, generate_dataset
 
     cfg = DatasetConfig(scenario="port", frames=4, seed=0, poses="random")
@@ -98,7 +101,7 @@ def _dataset(out: Path, mode: str) -> dict[str, Any]:
     return {"frames": cfg.frames, "png_files": n, "version": manifest.get("asvsim_version")}
 
 
-def _rl(out: Path, mode: str) -> dict[str, Any]:
+def _rl(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     from asvsim.rl.training import CHECKPOINT_DIR, evaluate_checkpoint
 
     ckpts = sorted(CHECKPOINT_DIR.glob("*.zip"))
@@ -122,7 +125,7 @@ def _rl(out: Path, mode: str) -> dict[str, Any]:
     return {name: {k: res[k] for k in keys} for name, res in results.items()}
 
 
-PARTS: dict[str, tuple[str, Callable[[Path, str], dict[str, Any]]]] = {
+PARTS: dict[str, tuple[str, Callable[[Path, PhysicsMode], dict[str, Any]]]] = {
     "trials": ("virtual sea trials, four vessels", _trials),
     "pcg": ("procedural port channel", _pcg),
     "channel_dwa": ("DWA channel experiment (paper Fig. 10/11)", _channel_dwa),

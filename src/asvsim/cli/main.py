@@ -3,6 +3,10 @@
 Each subcommand lives in its own module of `asvsim.cli` and exposes
 `register(subparsers) -> None`, which adds an argparse parser whose `func` attribute runs it and
 returns the exit status.
+
+Exit status: 0 success; 2 a user error (bad arguments, a bad value in a file: `ValueError`, whose
+message names the field and what is allowed, or a missing input file), printed as one line
+``asvsim SUBCOMMAND: error: ...``; anything else is a bug and surfaces as a traceback (exit 1).
 """
 
 from __future__ import annotations
@@ -10,6 +14,10 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+
+# User errors: printed as one line, exit status 2. Every other exception (KeyError included) is an internal
+# error and propagates with its traceback.
+USER_ERRORS: tuple[type[Exception], ...] = (ValueError, FileNotFoundError)
 
 # Subcommand modules, in the order `asvsim --help` lists them.
 COMMAND_MODULES = [
@@ -50,9 +58,14 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    return run_command(args)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run a parsed subcommand (`args.func(args)`); a user error (`USER_ERRORS`) gives exit status 2."""
     try:
         return int(args.func(args) or 0)
-    except (ValueError, KeyError, FileNotFoundError) as exc:
+    except USER_ERRORS as exc:
         print(f"asvsim {args.command}: error: {exc}", file=sys.stderr)
         return 2
 

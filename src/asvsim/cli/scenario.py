@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from typing import Any
 
 from asvsim.sim import load_scenario
 from asvsim.world.environments import list_scenarios
@@ -32,7 +33,7 @@ def validate(args: argparse.Namespace) -> int:
     if str(args.file).lower().endswith(".json"):
         return _validate_settings(args)
     sc = load_scenario(args.file)
-    summary = {
+    summary: dict[str, Any] = {
         "name": sc.name,
         "hash": sc.scene.geometry_hash(),
         "objects": len(sc.scene.objects),
@@ -54,7 +55,7 @@ def _validate_settings(args: argparse.Namespace) -> int:
     from asvsim.rpc.settings import load_settings
 
     st = load_settings(args.file)
-    summary = {
+    summary: dict[str, Any] = {
         "sim_mode": st.sim_mode,
         "clock_speed": st.clock_speed,
         "vessels": [

@@ -1,5 +1,7 @@
-"""ASVSim-compatible Python client: replace ``import cosysairsim as airsim`` by
-``import asvsim.client as airsim`` and an ASVSim script talks to ``asvsim serve``.
+"""ASVSim-compatible Python client for ``asvsim serve``.
+
+Replace ``import cosysairsim as airsim`` by ``import asvsim.client as airsim`` and an ASVSim
+script talks to ``asvsim serve``.
 
 Offers `VesselClient` (and `VehicleClient`), the value types (`VesselControls`,
 `DisturbanceControls`, `Vector3r`, `Pose`, `ImageRequest`, ...) and the helpers of the original's

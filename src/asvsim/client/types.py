@@ -101,6 +101,7 @@ class Vector2r(MsgpackMixin):
         self.y_val = y_val
 
     def to_numpy_array(self) -> np.ndarray:
+        """As a float32 array [x, y]."""
         return np.array([self.x_val, self.y_val], dtype=np.float32)
 
 
@@ -114,9 +115,11 @@ class Vector3r(MsgpackMixin):
 
     @staticmethod
     def nanVector3r() -> Vector3r:
+        """A vector of NaNs."""
         return Vector3r(math.nan, math.nan, math.nan)
 
     def containsNan(self) -> bool:
+        """True when any component is NaN."""
         return any(math.isnan(v) for v in (self.x_val, self.y_val, self.z_val))
 
     def __add__(self, other: Vector3r) -> Vector3r:
@@ -141,21 +144,27 @@ class Vector3r(MsgpackMixin):
         return Vector3r(self.x_val / k, self.y_val / k, self.z_val / k)
 
     def dot(self, other: Vector3r) -> float:
+        """Dot product."""
         return self.x_val * other.x_val + self.y_val * other.y_val + self.z_val * other.z_val
 
     def cross(self, other: Vector3r) -> Vector3r:
+        """Cross product self x other."""
         return Vector3r(*np.cross(self.to_numpy_array(), other.to_numpy_array()).tolist())
 
     def get_length(self) -> float:
+        """Euclidean length."""
         return math.sqrt(self.x_val**2 + self.y_val**2 + self.z_val**2)
 
     def distance_to(self, other: Vector3r) -> float:
+        """Euclidean distance to `other`."""
         return (self - other).get_length()
 
     def to_Quaternionr(self) -> Quaternionr:
+        """The pure quaternion (x, y, z, 0)."""
         return Quaternionr(self.x_val, self.y_val, self.z_val, 0.0)
 
     def to_numpy_array(self) -> np.ndarray:
+        """As a float32 array [x, y, z]."""
         return np.array([self.x_val, self.y_val, self.z_val], dtype=np.float32)
 
     def __iter__(self):  # noqa: ANN204
@@ -173,9 +182,11 @@ class Quaternionr(MsgpackMixin):
 
     @staticmethod
     def nanQuaternionr() -> Quaternionr:
+        """A quaternion of NaNs."""
         return Quaternionr(math.nan, math.nan, math.nan, math.nan)
 
     def containsNan(self) -> bool:
+        """True when any component is NaN."""
         return any(math.isnan(v) for v in (self.w_val, self.x_val, self.y_val, self.z_val))
 
     def __add__(self, other: Quaternionr) -> Quaternionr:
@@ -206,28 +217,44 @@ class Quaternionr(MsgpackMixin):
             return self * other.inverse()
         raise TypeError(f"unsupported operand type(s) for /: Quaternionr and {type(other).__name__}")
 
+    def __sub__(self, other: Quaternionr) -> Quaternionr:
+        return Quaternionr(
+            self.x_val - other.x_val,
+            self.y_val - other.y_val,
+            self.z_val - other.z_val,
+            self.w_val - other.w_val,
+        )
+
     def dot(self, other: Quaternionr) -> float:
+        """Four-component dot product."""
         return self.x_val * other.x_val + self.y_val * other.y_val + self.z_val * other.z_val + self.w_val * other.w_val
 
     def cross(self, other: Quaternionr) -> Quaternionr:
+        """Quaternion cross product (self * other - other * self) / 2."""
         return (self * other - other * self) / 2
 
     def outer_product(self, other: Quaternionr) -> Quaternionr:
+        """Quaternion outer product (self^-1 * other - other^-1 * self) / 2."""
         return (self.inverse() * other - other.inverse() * self) / 2
 
     def conjugate(self) -> Quaternionr:
+        """The conjugate (-x, -y, -z, w)."""
         return Quaternionr(-self.x_val, -self.y_val, -self.z_val, self.w_val)
 
     def star(self) -> Quaternionr:
+        """The conjugate (AirSim's name)."""
         return self.conjugate()
 
     def inverse(self) -> Quaternionr:
+        """The inverse, conjugate / |q|^2."""
         return self.star() / self.dot(self)
 
     def sgn(self) -> Quaternionr:
+        """The unit quaternion of the same direction."""
         return self / self.get_length()
 
     def get_length(self) -> float:
+        """Four-component Euclidean length."""
         return math.sqrt(self.dot(self))
 
     def rotate(self, other: Quaternionr) -> Quaternionr:
@@ -237,6 +264,7 @@ class Quaternionr(MsgpackMixin):
         return self * other * self.inverse()
 
     def to_numpy_array(self) -> np.ndarray:
+        """As a float32 array [x, y, z, w]."""
         return np.array([self.x_val, self.y_val, self.z_val, self.w_val], dtype=np.float32)
 
     def __iter__(self):  # noqa: ANN204
@@ -252,9 +280,11 @@ class Pose(MsgpackMixin):
 
     @staticmethod
     def nanPose() -> Pose:
+        """A pose of NaNs."""
         return Pose(Vector3r.nanVector3r(), Quaternionr.nanQuaternionr())
 
     def containsNan(self) -> bool:
+        """True when the position or the orientation has a NaN."""
         return self.position.containsNan() or self.orientation.containsNan()
 
     def __iter__(self):  # noqa: ANN204
@@ -331,7 +361,7 @@ class ImageResponse(MsgpackMixin):
 
     def __init__(self) -> None:
         self.image_data_uint8 = b""
-        self.image_data_float = []
+        self.image_data_float: list[float] = []
         self.camera_position = Vector3r()
         self.camera_name = ""
         self.camera_orientation = Quaternionr()
@@ -352,7 +382,7 @@ class LidarData(MsgpackMixin):
         self.point_cloud = [0.0]
         self.time_stamp = 0
         self.pose = Pose()
-        self.groundtruth = []
+        self.groundtruth: list[Any] = []
 
 
 class ImuData(MsgpackMixin):
@@ -420,7 +450,7 @@ class ProjectionMatrix(MsgpackMixin):
     """4x4 projection matrix."""
 
     def __init__(self) -> None:
-        self.matrix = []
+        self.matrix: list[list[float]] = []
 
 
 class CameraInfo(MsgpackMixin):
@@ -484,6 +514,7 @@ class DisturbanceControls(MsgpackMixin):
         self.current_angle = current_angle
 
     def set_wind(self, wind_force: float, wind_angle: float) -> None:
+        """Set the wind (force and angle as the original's `DisturbanceControls`)."""
         self.wind_force = wind_force
         self.wind_angle = wind_angle
 

@@ -3,47 +3,30 @@
 Both planners get the same states in the paper-like channel (:func:`asvsim.planning.channel.default_channel`),
 the same radar-like obstacle map (bank and moored-vessel outline points within ``radar_range_m``,
 rasterised at 0.5 m) and the full 4,800 x 40 window of Appendix A (:meth:`DWAConfig.full_window`). The
-loop reference lives in ``benchmarks/dwa_reference.py`` of the source tree and is loaded from there.
+loop reference is :mod:`asvsim.planning.dwa_reference` (part of the package, so the benchmark runs from any
+install).
 """
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import time
-from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 
+from asvsim.planning import dwa_reference
 from asvsim.planning.channel import default_channel
 from asvsim.planning.dwa import DWAConfig, plan, wrap_angle
 from asvsim.planning.obstacle_map import ObstacleMap
 
-__all__ = ["run_benchmark", "load_reference"]
-
-
-def load_reference() -> ModuleType:
-    """Import ``benchmarks/dwa_reference.py`` from the source checkout this package was installed from."""
-    for parent in Path(__file__).resolve().parents:
-        candidate = parent / "benchmarks" / "dwa_reference.py"
-        if candidate.is_file():
-            spec = importlib.util.spec_from_file_location("asvsim_dwa_reference", candidate)
-            assert spec is not None and spec.loader is not None
-            module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
-            return module
-    raise FileNotFoundError(
-        "benchmarks/dwa_reference.py: not found above the installed package; "
-        "run the DWA benchmark from a source checkout (pip install -e .)"
-    )
+__all__ = ["run_benchmark"]
 
 
 def _states(n: int, rng: np.random.Generator) -> list[tuple[np.ndarray, float, float, np.ndarray]]:
     """Random poses in the channel water heading roughly along it, with speeds, yaw rates and goals."""
     channel = default_channel()
     path = channel.path_n
-    out = []
+    out: list[tuple[np.ndarray, float, float, np.ndarray]] = []
     while len(out) < n:
         seg = int(rng.integers(0, len(path) - 1))
         a, b = path[seg], path[seg + 1]
@@ -67,7 +50,6 @@ def run_benchmark(
     """
     if n_states < 1 or repeats < 1:
         raise ValueError(f"n_states, repeats: must be >= 1, got {n_states}, {repeats}")
-    ref = load_reference()
     rng = np.random.default_rng(seed)
     cfg = DWAConfig().full_window()
     channel = default_channel()
@@ -90,7 +72,7 @@ def run_benchmark(
             res = plan(eta, v, w, goal, om, cfg)
             fast_ms.append(1e3 * (time.perf_counter() - t0))
         t0 = time.perf_counter()
-        ref_v, ref_w, _, _ = ref.dwa_control_reference(
+        ref_v, ref_w, _, _ = dwa_reference.dwa_control_reference(
             eta, v, w, goal, obstacle_points, om.origin_n, om.resolution_m, om.shape, cfg
         )
         ref_ms.append(1e3 * (time.perf_counter() - t0))
@@ -128,7 +110,7 @@ def _model_prediction_ms(
     near = outline[np.hypot(outline[:, 0] - eta[0], outline[:, 1] - eta[1]) < r]
     om = ObstacleMap.from_points(near, 0.5, bounds_n=(eta[0] - r, eta[0] + r, eta[1] - r, eta[1] + r))
     dyn = VesselDynamics(get_vessel("milliampere"))
-    predictor = ModelPredictor(dyn).bind(dyn.initial_state(1, eta_n=eta, nu_b=[v, 0.0, w]))
+    predictor = ModelPredictor(dyn).bind(dyn.initial_state(1, eta_n=eta, nu_b=np.array([v, 0.0, w])))
     times = []
     res = None
     for _ in range(5):

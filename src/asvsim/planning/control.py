@@ -119,8 +119,9 @@ class SpeedYawRateController:
         return force_x, force_y, moment_n, integ
 
     def allocate(self, force_x: np.ndarray, moment_n: np.ndarray, force_y: np.ndarray | None = None) -> np.ndarray:
-        """Thruster forces (N, K, 2) [fx, fy] (N) for surge force ``force_x``, yaw moment ``moment_n``
-        and sway force ``force_y`` (default 0), each (N,).
+        """Thruster forces (N, K, 2) [fx, fy] (N) for the requested body forces and moment.
+
+        Surge force ``force_x``, yaw moment ``moment_n`` and sway force ``force_y`` (default 0), each (N,).
 
         Minimum-norm allocation with sway-and-yaw priority under ``max_thrust_n`` (module doc, step 2).
         """

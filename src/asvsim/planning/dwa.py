@@ -362,8 +362,8 @@ def plan(
     feasible = bool(np.isfinite(total.reshape(-1)[flat]))
     if not feasible:
         flat = int(np.argmax(costs["d_min"]))
-    iv, iw = np.unravel_index(flat, total.shape)
-    iv, iw = int(iv), int(iw)
+    iv_np, iw_np = np.unravel_index(flat, total.shape)
+    iv, iw = int(iv_np), int(iw_np)
     psi = np.broadcast_to(pred.psi, pred.x_n.shape)
     traj = np.empty((cfg.n_steps + 1, 3))
     traj[0] = eta

@@ -67,8 +67,11 @@ def config_from_args(args: argparse.Namespace) -> ChannelRunConfig:
 
 
 def write_csv(run: ChannelRun, path: str) -> None:
-    """Trajectory CSV: t_s, x_n_m, y_n_m, psi_rad, u_mps, v_mps, r_radps, waypoint, v_cmd, omega_cmd,
-    cross_track_m, heading_error_rad."""
+    """Write the trajectory CSV.
+
+    Columns: t_s, x_n_m, y_n_m, psi_rad, u_mps, v_mps, r_radps, waypoint, v_cmd, omega_cmd,
+    cross_track_m, heading_error_rad.
+    """
     with open(path, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
         w.writerow(["t_s", "x_n_m", "y_n_m", "psi_rad", "u_mps", "v_mps", "r_radps", "waypoint", "v_cmd_mps",
@@ -80,8 +83,10 @@ def write_csv(run: ChannelRun, path: str) -> None:
 
 
 def run_example(args: argparse.Namespace) -> int:
-    """Run ``args.scenario`` (a key of :data:`EXAMPLES`); prints the summary; exit status 0 on success,
-    1 when the vessel collided or missed waypoints."""
+    """Run ``args.scenario`` (a key of :data:`EXAMPLES`) and print the summary.
+
+    Returns the exit status: 0 on success, 1 when the vessel collided or missed waypoints.
+    """
     cfg = config_from_args(args)
     run = run_channel(cfg)
     out_dir = args.out_dir or f"runs/{args.scenario}"

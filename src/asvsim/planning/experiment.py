@@ -34,10 +34,10 @@ import numpy as np
 from asvsim.dynamics import VesselDynamics
 from asvsim.planning.channel import ChannelScenario, default_channel
 from asvsim.planning.control import SpeedYawRateController
-from asvsim.planning.dwa import DWAConfig, plan
+from asvsim.planning.dwa import DWAConfig, DWAResult, plan
 from asvsim.planning.metrics import PathErrors, summarize, waypoint_errors
 from asvsim.planning.model_prediction import ModelPredictor
-from asvsim.planning.mppi import MPPIConfig, MPPIPlanner
+from asvsim.planning.mppi import MPPIConfig, MPPIPlanner, MPPIResult
 from asvsim.planning.obstacle_map import ObstacleMap
 from asvsim.vessels import get_vessel
 
@@ -264,21 +264,24 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
                 map_time = data.time_s
                 image = data.image[0]
                 om = radar_obstacle_map(image, data.p_radar_n[0], data.metres_per_pixel, cfg.radar_threshold)
-        elif t >= next_map - 1e-9:
+        elif outline is not None and t >= next_map - 1e-9:
             om = _outline_map(outline, eta, cfg.radar_range_m)
             next_map += 1.0
         if t >= next_plan - 1e-9:
             goal = waypoints[goal_i]
             t0 = time.perf_counter()
+            res: MPPIResult | DWAResult
             if mppi is not None:
                 res = mppi.plan(x, goal, om, path[goal_i])
+                n_candidates = cfg.mppi.n_samples
             else:
                 if predictor is not None:
                     predictor.bind(x)
                 res = plan(eta, float(nu[0]), float(nu[2]), goal, om, cfg.dwa, predictor=predictor)
+                n_candidates = res.n_candidates
             command = (res.speed_mps, res.yaw_rate_rad_s)
             plan_ms.append(1e3 * (time.perf_counter() - t0))
-            plan_candidates.append(res.n_candidates if mppi is None else cfg.mppi.n_samples)
+            plan_candidates.append(n_candidates)
             next_plan += cfg.plan_period_s
             if not snapshot and goal_i >= len(waypoints) // 2 and om is not None:
                 snapshot = {"time_s": t, "eta_n": eta, "goal_n": goal, "image": image, "map": om, "plan": res}

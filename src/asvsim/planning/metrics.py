@@ -131,7 +131,7 @@ def waypoint_errors(p_n: np.ndarray, psi_rad: np.ndarray, path_n: np.ndarray, ac
 
 
 def summarize(errors: PathErrors) -> dict[str, float]:
-    """max |e|, RMS e (m), and max / RMS |heading error| (deg) over the samples."""
+    """Max |e|, RMS e (m), and max / RMS |heading error| (deg) over the samples."""
     e = errors.cross_track_m
     h = np.degrees(errors.heading_error_rad)
     return {

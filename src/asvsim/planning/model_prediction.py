@@ -69,7 +69,7 @@ class ModelPredictor:
         """Roll out every candidate; the pose in the bound state is replaced by ``eta_n``."""
         dyn = self.dynamics
         if self._x0 is None:
-            x0 = dyn.initial_state(1, eta_n=eta_n, nu_b=[speed_mps, 0.0, yaw_rate_rad_s])
+            x0 = dyn.initial_state(1, eta_n=eta_n, nu_b=np.array([speed_mps, 0.0, yaw_rate_rad_s]))
         else:
             x0 = self._x0.copy()
             x0[0, 0:3] = eta_n

@@ -128,7 +128,8 @@ class ObstacleMap:
     @property
     def shape(self) -> tuple[int, int]:
         """(n_north, n_east) cells."""
-        return self.occupied.shape  # type: ignore[return-value]
+        n_north, n_east = self.occupied.shape
+        return int(n_north), int(n_east)
 
     def cell_index(self, points_n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Indices (i north, j east) of the cell nearest to each point, clipped to the grid.

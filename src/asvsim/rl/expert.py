@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -46,7 +47,8 @@ from asvsim.envs.observation import sector_index
 #: settings of the teacher in the bow action kinds: the best of 21 random settings on training
 #: worlds 1000-1024 x 6 episodes (thrust 0.85 there), with the thrust then lowered to 0.7 of the
 #: bound (worlds 3000-3024 x 10 episodes: 73.2 -> 75.2 % success; the defaults: 69.2 %).
-EXTENDED_SETTINGS: dict[str, float] = {
+#: GapFollower field values of the extended-action teacher (field name -> value, units as the fields).
+EXTENDED_SETTINGS: dict[str, Any] = {
     "gain": 10.0, "thrust": 0.7, "bow_gain": 0.4, "stop_range_m": 8.0, "slow_range_m": 20.0,
 }  # fmt: skip
 

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from asvsim.envs.vector import PortNavigationVectorEnv
-from asvsim.rl.sb3 import agent_features, from_env_action, to_env_action
+from asvsim.rl.sb3 import agent_features, as_box, from_env_action, to_env_action
 
 
 def _fit_actor(policy: Any, x: np.ndarray, y: np.ndarray, epochs: int, batch: int, lr: float,
@@ -85,6 +85,7 @@ def dagger(
         steps: vector steps per iteration (each gives `n_envs` samples).
         episode_log: called once per finished episode with (env steps so far, wall s, return,
             length, success, collision): the rows of a training curve (`progress.csv`).
+
     Returns:
         statistics per iteration (samples, episodes, success rate of the executed mixture, loss).
     """
@@ -94,7 +95,8 @@ def dagger(
     if not 0.0 <= beta0 <= 1.0:
         raise ValueError(f"dagger beta0: must be in [0, 1], got {beta0!r}")
     env = PortNavigationVectorEnv(n_envs, variant=variant)
-    low, high = env.single_action_space.low, env.single_action_space.high
+    space = as_box(env.single_action_space, "action space")
+    low, high = space.low, space.high
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
     xs: list[np.ndarray] = []
@@ -117,7 +119,7 @@ def dagger(
             else:
                 a_student, _ = model.predict(vn.normalize_obs(feat), deterministic=True)
                 use_teacher = rng.random(n_envs) < beta
-                act = np.where(use_teacher[:, None], a_teacher, to_env_action(env.single_action_space, a_student))
+                act = np.where(use_teacher[:, None], a_teacher, to_env_action(space, a_student))
             obs, reward, term, trunc, info = env.step(act)
             ret += reward
             done_steps += n_envs

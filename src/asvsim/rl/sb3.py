@@ -36,6 +36,13 @@ def agent_features(obs: np.ndarray, lidar_start: int | None) -> np.ndarray:
     return out
 
 
+def as_box(space: spaces.Space, where: str) -> spaces.Box:
+    """`space` as a Box; a TypeError naming `where` for any other space."""
+    if not isinstance(space, spaces.Box):
+        raise TypeError(f"{where}: must be a gymnasium Box, got {type(space).__name__}")
+    return space
+
+
 def unit_box(space: spaces.Box) -> spaces.Box:
     """The [-1, 1] Box of the same shape as `space`."""
     return spaces.Box(-1.0, 1.0, shape=space.shape, dtype=np.float32)
@@ -64,9 +71,10 @@ class Sb3VecEnv(VecEnv):
 
     def __init__(self, venv: PortNavigationVectorEnv, seed: int | None = None, lidar_log: bool = False) -> None:
         self.venv = venv
-        self.lidar_start = venv.single_observation_space.shape[0] - venv.cfg.lidar.sectors if lidar_log else None
-        self.env_action_space = venv.single_action_space
-        super().__init__(venv.num_envs, venv.single_observation_space, unit_box(venv.single_action_space))
+        obs_space = as_box(venv.single_observation_space, "observation space")
+        self.lidar_start = obs_space.shape[0] - venv.cfg.lidar.sectors if lidar_log else None
+        self.env_action_space = as_box(venv.single_action_space, "action space")
+        super().__init__(venv.num_envs, obs_space, unit_box(self.env_action_space))
         self._next_seed = seed
         self._actions: np.ndarray | None = None
 
@@ -94,6 +102,8 @@ class Sb3VecEnv(VecEnv):
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict]]:
         """Step all sub-environments; finished ones restart in the same call."""
+        if self._actions is None:
+            raise RuntimeError("step_wait: call step_async first")
         obs, reward, term, trunc, info = self.venv.step(self._actions)
         done = term | trunc
         infos: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]

@@ -168,6 +168,7 @@ def train(
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.running_mean_std import RunningMeanStd
     from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
     from asvsim.rl.sb3 import Sb3VecEnv
@@ -228,9 +229,11 @@ def train(
     head_rows: list[list[str]] = []
     if resume is not None:
         s_ = prev["obs_norm"]
-        vn.obs_rms.mean = np.asarray(s_["mean"], float)
-        vn.obs_rms.var = np.asarray(s_["var"], float)
-        vn.obs_rms.count = float(s_["count"])
+        rms = vn.obs_rms
+        assert isinstance(rms, RunningMeanStd)  # a Box observation space: one set of statistics
+        rms.mean = np.asarray(s_["mean"], float)
+        rms.var = np.asarray(s_["var"], float)
+        rms.count = float(s_["count"])
         model = cls.load(str(rpath), env=vn, device=device)
         old_csv = rpath.parent / "progress.csv"
         if old_csv.exists():

@@ -90,7 +90,7 @@ def service_state(dyn: VesselDynamics) -> np.ndarray:
     if p.model == "mariner":
         return dyn.initial_state(1)
     thrust = np.ones(p.n_thrusters)
-    x = dyn.initial_state(1, nu_b=[p.design_speed_mps, 0.0, 0.0], thrust=thrust)
+    x = dyn.initial_state(1, nu_b=np.array([p.design_speed_mps, 0.0, 0.0]), thrust=thrust)
     # settle to the exact steady state of this mode (cheap: a few hundred seconds of one vessel)
     x = dyn.step(x, thrust[None], np.full((1, p.n_thrusters), 0.5), CALM, dt=0.05, nsteps=4000)
     x[:, 0:3] = 0.0
@@ -99,8 +99,11 @@ def service_state(dyn: VesselDynamics) -> np.ndarray:
 
 def run(dyn: VesselDynamics, x0: np.ndarray, duration_s: float, dt: float, commands, env: Disturbances = CALM,
         record_every_s: float = 0.5) -> tuple[np.ndarray, Track]:
-    """Integrate from x0 for `duration_s`; `commands(t) -> (thrust (K,), angle (K,))` is read at each
-    recording interval (so command changes take effect on that grid). Returns the final state and the track."""
+    """Integrate from x0 for `duration_s`; returns the final state and the track.
+
+    `commands(t) -> (thrust (K,), angle (K,))` is read at each recording interval (so command changes
+    take effect on that grid).
+    """
     n_rec = max(1, int(round(record_every_s / dt)))
     rec_dt = n_rec * dt
     n_chunks = int(math.ceil(duration_s / rec_dt - 1e-9))

@@ -99,22 +99,22 @@ def zigzag(vessel: str, angle_deg: float = 10.0, mode: PhysicsMode = "paper", dt
     p = dyn.params
     dt = check_dt(default_dt(p) if dt is None else dt)
     a = math.radians(angle_deg)
-    state = {"sign": 1.0, "reversals": []}
+    sign = [1.0]  # current helm side (+1 starboard first), mutated by `commands`
+    rev: list[float] = []  # times of the helm reversals, s
     helms = {1.0: helm_commands(p, angle_deg), -1.0: helm_commands(p, -angle_deg)}
 
     def commands(t: float, x: np.ndarray):
         psi = float(wrap_angle(x[0, 2]))
-        if state["sign"] > 0 and psi >= a:
-            state["sign"] = -1.0
-            state["reversals"].append(t)
-        elif state["sign"] < 0 and psi <= -a:
-            state["sign"] = 1.0
-            state["reversals"].append(t)
-        return helms[state["sign"]]
+        if sign[0] > 0 and psi >= a:
+            sign[0] = -1.0
+            rev.append(t)
+        elif sign[0] < 0 and psi <= -a:
+            sign[0] = 1.0
+            rev.append(t)
+        return helms[sign[0]]
 
     duration = max_duration_s or (3000.0 if p.model == "mariner" else 600.0)
     _, track = run(dyn, service_state(dyn), duration, dt, commands, record_every_s=dt)
-    rev = state["reversals"]
     if len(rev) < 3:
         raise ValueError(f"zig-zag {angle_deg:g}/{angle_deg:g} did not complete 3 helm reversals in "
                          f"{duration:g} s for {p.display_name} ({mode} mode)")

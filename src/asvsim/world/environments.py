@@ -260,7 +260,7 @@ def build_pcg_world(table: dict, where: str = "world.pcg"):
 
     allowed = {f.name for f in fields(PortParams)}
     check_keys(table, allowed, where)
-    kwargs = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
+    kwargs: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in table.items()}
     try:
         return generate_port(PortParams(**kwargs))
     except ValueError as exc:
@@ -296,7 +296,7 @@ def read_scenario_file(name_or_path: str | Path) -> tuple[dict, Path]:
     text = path.read_text(encoding="utf-8")
     if path.suffix.lower() in (".yaml", ".yml"):
         try:
-            import yaml  # type: ignore[import-untyped]
+            import yaml
         except ImportError:
             raise ValueError(f"{path}: YAML scenarios need PyYAML (pip install pyyaml); use TOML") from None
         data = yaml.safe_load(text)

@@ -294,8 +294,11 @@ def hull_mesh(
     object_index: int = 0,
     shape: HullShape = "hull",
 ) -> TriangleMesh:
-    """A closed hull prism at pose `eta_n` (3,): from `height` metres above the water (z = -height)
-    down to `draft` metres below it (z = draft). Convex outline, fan-triangulated caps."""
+    """A closed hull prism at pose `eta_n` (3,).
+
+    It reaches from `height` metres above the water (z = -height) down to `draft` metres below it
+    (z = draft). Convex outline, fan-triangulated caps.
+    """
     if not height > -draft:
         raise ValueError(f"hull_mesh: height ({height}) + draft ({draft}) must be > 0")
     ring = hull_footprint(length, beam, eta_n, shape)  # ccw in (x, y) for any heading
@@ -401,7 +404,8 @@ class Scene:
         """Water area minus the footprints of static objects reaching below NED z `max_z`.
 
         With `max_z = -air_draft` this is where a hull of that air draft fits (bridges with more
-        clearance do not block it)."""
+        clearance do not block it).
+        """
         blocking = [p for o, p in zip(self.objects, self.polygons, strict=True) if o.static and o.reaches_below(max_z)]
         return self.water_polygon().difference(shapely.union_all(blocking)) if blocking else self.water_polygon()
 
@@ -440,8 +444,11 @@ class Scene:
         return TriangleMesh.concatenate(meshes)
 
     def water_object(self) -> SceneObject:
-        """The water surface as an object: name "water", class WATER, instance id 0 (the builders
-        number real objects from 1), footprint `water_n`, z = 0; its mesh is `water_mesh()`."""
+        """The water surface as an object.
+
+        Name "water", class WATER, instance id 0 (the builders number real objects from 1), footprint
+        `water_n`, z = 0; its mesh is `water_mesh()`.
+        """
         return SceneObject(0, "water", SemanticClass.WATER, self.water_n, 0.0, 0.0, True)
 
     def water_mesh(self) -> TriangleMesh:

@@ -1,6 +1,7 @@
-"""A straightforward per-candidate DWA, the way PythonRobotics' ``dwa_control`` is structured.
+"""Reference implementation of DWA for benchmarking and testing: a straightforward per-candidate loop.
 
-This is the baseline that ``asvsim bench dwa`` and ``tests/planning`` compare
+Not a planner to use (see :mod:`asvsim.planning.dwa`): it is structured the way PythonRobotics'
+``dwa_control`` is, and it is the baseline that ``asvsim bench dwa`` and ``tests/planning`` compare
 :func:`asvsim.planning.dwa.plan` against. It is written for clarity, not speed: two nested Python loops
 over the dynamic window, one Python loop over the 40 prediction steps of each candidate, and an obstacle
 cost that measures the distance from every predicted position to every obstacle point.
