@@ -117,6 +117,7 @@ sys.exit(main(sys.argv[2:]))
 """
 
 
+@pytest.mark.slow
 def test_killed_runs_resume_to_identical_bytes_and_sharding_invariant(reference: Path, tmp_path: Path):
     out = tmp_path / "killed"
     killer = tmp_path / "killer.py"
@@ -143,6 +144,7 @@ def test_killed_runs_resume_to_identical_bytes_and_sharding_invariant(reference:
     assert tree(sharded) == tree(reference)
 
 
+@pytest.mark.slow
 def test_ray_gives_the_same_bytes(reference: Path, tmp_path: Path):
     pytest.importorskip("ray")
     out = tmp_path / "ray"

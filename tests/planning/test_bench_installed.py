@@ -10,6 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import asvsim
 
 SCRIPT = """
@@ -20,6 +22,7 @@ print(json.dumps({"file": asvsim.__file__, "result": run_benchmark(n_states=1, r
 """
 
 
+@pytest.mark.slow
 def test_dwa_benchmark_runs_from_a_copy_of_the_package_outside_the_source_tree(tmp_path: Path):
     site = tmp_path / "site"
     shutil.copytree(Path(asvsim.__file__).parent, site / "asvsim", ignore=shutil.ignore_patterns("__pycache__"))

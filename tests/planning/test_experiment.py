@@ -19,6 +19,7 @@ def dwa_radar_run():
     return run_channel(ChannelRunConfig())
 
 
+@pytest.mark.slow
 def test_dwa_with_radar_map_reaches_every_waypoint_without_collision(dwa_radar_run, channel):
     run = dwa_radar_run
     s = run.summary()

@@ -100,6 +100,7 @@ def test_from_env_action_inverts_to_env_action():
     assert unit_box(space).contains(from_env_action(space.low, space.high, space.high * 2))
 
 
+@pytest.mark.slow
 def test_dagger_fits_the_student_to_the_teacher():
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecNormalize

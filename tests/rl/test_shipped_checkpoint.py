@@ -43,6 +43,7 @@ def test_every_shipped_checkpoint_loads_and_names_its_env(path):
     assert ev["success_rate"] + ev["collision_rate"] + ev["timeout_rate"] == pytest.approx(1.0)
 
 
+@pytest.mark.slow
 def test_recorded_evaluation_reproduces_on_its_first_world():
     """The evaluation in the shipped JSON is what `evaluate_checkpoint` gives (world 0, all its episodes)."""
     from asvsim.rl.training import evaluate_checkpoint

@@ -24,6 +24,7 @@ import struct
 
 import msgpack
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from state_diff import state_diff
@@ -304,6 +305,7 @@ def _answer(server: RpcServer, method: str, params: list) -> str | None:
     return msgpack.unpackb(server.answer(0, method, params), raw=False, strict_map_key=False)[2]
 
 
+@pytest.mark.slow
 def test_fuzz_ten_thousand_requests(served, served_factory):
     sent: list[tuple[str, list, str | None]] = []  # method, params, error
 

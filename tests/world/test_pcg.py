@@ -39,6 +39,7 @@ def _check_port(port, tol: float = 1e-6) -> None:
     assert shapely.distance(Point(last.left_n), water.exterior) < 1e-3
 
 
+@pytest.mark.slow
 def test_thousand_seeds_valid_and_distinct():
     hashes = set()
     for seed in range(1000):

@@ -6,6 +6,11 @@ script talks to ``asvsim serve``.
 Offers `VesselClient` (and `VehicleClient`), the value types (`VesselControls`,
 `DisturbanceControls`, `Vector3r`, `Pose`, `ImageRequest`, ...) and the helpers of the original's
 ``utils``. Errors from the server raise `RpcError` (``str(err)`` is rpclib's message).
+
+This package is what users import. Its modules mirror the original package's (``client``,
+``types``, ``utils``), so ``from cosysairsim.types import Pose`` becomes
+``from asvsim.client.types import Pose``. The server side and the msgpack-RPC transport under
+`VesselClient` live in `asvsim.rpc`.
 """
 
 from asvsim.client.client import VehicleClient, VesselClient

@@ -19,11 +19,11 @@ import numpy as np
 def run_benchmark(frames: int = 60, dataset_frames: int = 12) -> dict:
     """Run the camera benchmark; returns the figures as a dict."""
     from asvsim.datasets.generate import DatasetConfig, generate_dataset
-    from asvsim.datasets.scenarios import load_scenario
+    from asvsim.datasets.scenarios import scenario_world
     from asvsim.sensors.camera import CameraConfig, CameraRig
     from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh
 
-    scene = load_scenario("port").scene
+    scene = scenario_world("port").scene
     n = len(scene.objects)
     objects = list(scene.objects) + [SceneObject(n + j, f"Vessel_{j}", SemanticClass.VESSEL, static=False)
                                      for j in range(3)]

@@ -3,10 +3,11 @@
 Accepted specs:
 - `pcg:SEED` or `pcg:SEED:SEGMENTS`: a procedural port channel (`asvsim.world.pcg`); the path is its
   centre line.
-- a bundled scenario name (`lake`, `port`, `canal`, `pcg_port`) or a scenario file
-  (`asvsim.world.environments.load_world`); the path is `scene.metadata["path"]` when present (an
-  (M, 2) polyline in world NED), else the first vessel's start pose -> the scenario's `goal`, else
-  the PCG goals; without any, the vessel takes random poses only.
+- a bundled scenario name (`lake`, `port`, `canal`, `pcg_port`) or a scenario file, loaded by the one
+  scenario loader, `asvsim.sim.load_scenario` (so a dataset scenario is validated like any other);
+  the path is `scene.metadata["path"]` when present (an (M, 2) polyline in world NED), else the
+  centre line of a `[world.pcg]` world, else the first vessel's start pose -> the scenario's
+  `goal`; without any, the vessel takes random poses only.
 """
 
 from __future__ import annotations
@@ -27,18 +28,8 @@ class ScenarioWorld:
     path_n: np.ndarray | None
 
 
-def _path_from_table(data: dict) -> np.ndarray | None:
-    """Start of the first vessel -> `goal` of a scenario table, when both are given."""
-    goal = data.get("goal")
-    vessels = data.get("vessels") or []
-    pose = vessels[0].get("pose") if vessels and isinstance(vessels[0], dict) else None
-    if goal is None or pose is None:
-        return None
-    return np.array([[float(pose[0]), float(pose[1])], [float(goal[0]), float(goal[1])]])
-
-
-def load_scenario(spec: str) -> ScenarioWorld:
-    """Resolve a scenario spec (see the module docstring); ValueError naming the spec if unknown."""
+def scenario_world(spec: str) -> ScenarioWorld:
+    """Resolve a dataset scenario spec (see the module docstring); ValueError naming the spec if unknown."""
     if not isinstance(spec, str) or not spec:
         raise ValueError(f"scenario must be a non-empty string, got {spec!r}")
     if spec.startswith("pcg:"):
@@ -52,19 +43,26 @@ def load_scenario(spec: str) -> ScenarioWorld:
 
         port = generate_port(segments=segments, seed=seed)
         return ScenarioWorld(spec, port.scene, np.asarray(port.centre_n, dtype=float))
-    from asvsim.world.environments import list_scenarios, load_world, read_scenario_file
+    from asvsim.sim import load_scenario
+    from asvsim.world.environments import list_scenarios
 
     try:
-        scene = load_world(spec)
-        data, _ = read_scenario_file(spec)
+        sc = load_scenario(spec)
     except FileNotFoundError as exc:
         raise ValueError(
             f"scenario {spec!r}: unknown; use pcg:SEED[:SEGMENTS], a scenario file or one of "
             f"{', '.join(list_scenarios())}"
         ) from exc
+    scene = sc.scene
     path = scene.metadata.get("path") if isinstance(scene.metadata, dict) else None
-    if path is None:
-        path = _path_from_table(data)
-    if path is None and "goals" in scene.metadata:
-        path = scene.metadata["goals"]
+    if path is None and sc.port is not None:
+        path = sc.port.centre_n
+    start = sc.vessels[0].eta0_n
+    if path is None and start is not None and sc.goal_n is not None:
+        path = [start[:2], sc.goal_n]
     return ScenarioWorld(spec, scene, None if path is None else np.asarray(path, dtype=float).reshape(-1, 2))
+
+
+# The name `asvsim.datasets.generate` imports; `asvsim.sim.load_scenario` is the scenario loader, this one only
+# resolves dataset specs. Remove once no caller uses it.
+load_scenario = scenario_world
