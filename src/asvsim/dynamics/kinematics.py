@@ -30,7 +30,16 @@ def world_to_body(psi: float, x: float, y: float) -> tuple[float, float]:
 
 
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
-    """Wrap angles to (-pi, pi], rad."""
+    """Wrap angles to (-pi, pi], rad; a scalar gives a float, an array an array.
+
+    Examples:
+        >>> wrap_angle(3 * np.pi / 2)  # 270 deg is -90 deg
+        -1.5707963267948966
+        >>> wrap_angle(-np.pi)  # the interval is open at -pi
+        3.141592653589793
+        >>> wrap_angle(np.array([0.0, 2 * np.pi + 0.5]))
+        array([0. , 0.5])
+    """
     wrapped = np.pi - np.mod(np.pi - np.asarray(angle, dtype=float), 2.0 * np.pi)
     return float(wrapped) if np.ndim(wrapped) == 0 else wrapped
 

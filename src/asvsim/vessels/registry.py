@@ -91,7 +91,12 @@ def _builtin_names() -> list[str]:
 
 
 def list_vessels() -> list[str]:
-    """Names of every registered vessel (built-in and registered at run time)."""
+    """Names of every registered vessel (built-in and registered at run time), sorted.
+
+    Examples:
+        >>> list_vessels()[:4]
+        ['cybership2', 'mariner', 'milliampere', 'qiuxin']
+    """
     return sorted(set(_builtin_names()) | set(_user_vessels))
 
 
@@ -107,7 +112,13 @@ _cache: dict[str, VesselParams] = {}
 
 
 def get_vessel(name: str) -> VesselParams:
-    """The vessel registered as `name` (case-insensitive; ASVSim's VehicleType names work)."""
+    """The vessel registered as `name` (case-insensitive; ASVSim's VehicleType names work).
+
+    Examples:
+        >>> p = get_vessel("MilliAmpere")
+        >>> p.name, p.length_m
+        ('milliampere', 5.0)
+    """
     key = str(name).lower().replace(" ", "").replace("_", "").replace(".", "").replace("-", "")
     key = _ALIASES.get(key, key)
     if key in _user_vessels:
