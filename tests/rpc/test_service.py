@@ -224,8 +224,8 @@ def test_bad_requests_answer_errors_and_change_nothing(served):
 
 def test_sensors(served):
     c = client_for(served)
-    empty = c.getLidarData("lidar1")  # nothing measured before the first step
-    assert empty.point_cloud == [0.0]
+    first = c.getLidarData("lidar1")  # the scan taken at start, before the first step
+    assert len(first.point_cloud) == 3 * 450
     c.setVesselControls("", airsim.VesselControls(1.0, 0.5))
     c.simContinueForTime(6.0)  # GNSS accuracy converges (eph < 3D-fix threshold) within ~4 s
     lidar = c.getLidarData()  # "" = the first lidar

@@ -221,7 +221,16 @@ def test_config_validation_and_names():
 def test_colormap_documented_rows_and_distinct():
     cm = segmentation_colormap(5000)
     assert cm[:3].tolist() == [[255, 255, 255], [255, 255, 127], [255, 127, 255]]
+    assert cm[8].tolist() == [255, 255, 191]
     assert len(np.unique(cm, axis=0)) == 5000
+    with pytest.raises(ValueError, match="rows of the colour map"):
+        segmentation_colormap(140**3 + 1)
+
+
+def test_colormap_is_the_clients_colormap_row_for_row():
+    utils = pytest.importorskip("cosysairsim.utils")
+    reference = utils.load_colormap()  # ASVSim's colormap.npy, shipped with its client
+    assert np.array_equal(segmentation_colormap(len(reference)), reference)
     assert segmentation_names([SceneObject(0, "a", SemanticClass.BUOY)]) == ["Sky", "Water", "a"]
 
 

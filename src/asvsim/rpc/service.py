@@ -193,7 +193,19 @@ class VesselService:
         )
         self._attach_sensors(sim)
         self._apply_wind(sim)
+        self._scan_lidars(sim)
         return sim
+
+    @staticmethod
+    def _scan_lidars(sim: Simulator) -> None:
+        """Scan every LiDAR now, so that getLidarData always has a completed scan (ASVSim keeps the
+        last one; its RL environments read a scan right after reset and reshape it to (N, 3))."""
+        from asvsim.sensors.lidar import Lidar
+
+        for vessel in sim.vessel_names:
+            for sensor in sim.sensors(vessel).values():
+                if isinstance(sensor, Lidar):
+                    sensor.update(sim, vessel, sim.time_s)
 
     def _attach_sensors(self, sim: Simulator) -> None:
         """Attach the settings' sensors that asvsim models (LiDAR, GNSS, IMU)."""
@@ -413,6 +425,7 @@ class VesselService:
                 self.sim.set_controls(n, th, an)
             if self._obstacles:
                 self._install_obstacles()
+            self._scan_lidars(self.sim)
             self.clock.reanchor()
 
     def simPause(self, is_paused: Any) -> None:  # noqa: N802

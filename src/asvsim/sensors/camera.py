@@ -201,46 +201,68 @@ def default_vessel_cameras(
     )
 
 
-def _bisection_levels() -> np.ndarray:
-    """256 channel levels: 255, 127, then the midpoints of every finer halving (63, 191, 31, ...)."""
-    levels = [255]
-    step = 128
-    while step >= 1:
-        levels += [(2 * j + 1) * step - 1 for j in range(256 // (2 * step))]
-        step //= 2
-    return np.array(levels, dtype=np.int64)
+#: The 140 channel levels of ASVSim's segmentation colour map, in the order the map introduces
+#: them (a fact read from the client's `colormap.npy`: level k first appears in row k**3).
+ASVSIM_COLOR_LEVELS = (
+    255, 127, 191, 95, 159, 223, 79, 110, 143, 175, 207, 239, 86, 102, 119, 135, 151, 167, 183, 199,
+    215, 231, 247, 83, 90, 98, 106, 114, 122, 131, 139, 147, 155, 163, 171, 179, 187, 195, 203, 211,
+    219, 227, 235, 243, 251, 81, 85, 88, 93, 96, 101, 105, 109, 113, 117, 120, 125, 129, 133, 137, 141,
+    145, 153, 157, 161, 165, 169, 173, 177, 181, 185, 189, 193, 197, 201, 205, 209, 213, 217, 221, 225,
+    229, 233, 237, 241, 245, 249, 253, 150, 152, 154, 156, 158, 160, 162, 164, 166, 168, 170, 172, 174,
+    176, 178, 180, 182, 184, 186, 188, 190, 192, 194, 196, 198, 200, 202, 204, 206, 208, 210, 212, 214,
+    216, 218, 220, 222, 224, 226, 228, 230, 232, 234, 236, 238, 240, 242, 244, 246, 248, 250, 252,
+)  # fmt: skip
+#: Rows of the whole colour map (140 ** 3).
+COLORMAP_SIZE = len(ASVSIM_COLOR_LEVELS) ** 3
 
 
-@lru_cache(maxsize=8)
-def _colormap_cached(n: int) -> np.ndarray:
-    levels = _bisection_levels()
-    out = []
-    m = 0
-    while len(out) < n:
-        # Shell m: every (r, g, b) level-index triple whose largest index is m, lexicographic.
-        idx = np.arange(m + 1)
-        g = np.stack(np.meshgrid(idx, idx, idx, indexing="ij"), axis=-1).reshape(-1, 3)
-        shell = g[g.max(axis=1) == m]
-        out.extend(levels[shell].tolist())
-        m += 1
-        if m > 255:
-            raise ValueError(f"segmentation colormap has at most 256**3 colours, asked for {n}")
-    arr = np.array(out[:n], dtype=np.uint8).reshape(n, 3)
+def _shell_indices(k: int) -> np.ndarray:
+    """Level-index triples (r, g, b) of shell k: every triple whose largest index is k, in map order.
+
+    The triples with index k in the channels of `mask` (bits r = 4, g = 2, b = 1) come in order of
+    mask 1 .. 7; inside one mask the other channels run over 0 .. k-1 lexicographically (r slowest).
+    """
+    if k == 0:
+        return np.zeros((1, 3), dtype=np.int64)
+    blocks = []
+    for mask in range(1, 8):
+        new = [(mask >> 2) & 1, (mask >> 1) & 1, mask & 1]
+        n_old = 3 - sum(new)
+        grids = np.meshgrid(*([np.arange(k)] * n_old), indexing="ij") if n_old else []
+        old = [g.reshape(-1) for g in grids]
+        rows = len(old[0]) if old else 1
+        cols, it = [], iter(old)
+        for is_new in new:
+            cols.append(np.full(rows, k) if is_new else next(it))
+        blocks.append(np.stack(cols, axis=1))
+    return np.concatenate(blocks)
+
+
+@lru_cache(maxsize=4)
+def _colormap_shells(n_shells: int) -> np.ndarray:
+    levels = np.array(ASVSIM_COLOR_LEVELS, dtype=np.uint8)
+    idx = np.concatenate([_shell_indices(k) for k in range(n_shells)])
+    arr = levels[idx]
     arr.setflags(write=False)
     return arr
 
 
 def segmentation_colormap(n: int) -> np.ndarray:
-    """The first `n` rows of the segmentation colour map, (n, 3) uint8 RGB, all rows distinct.
+    """The first `n` rows of ASVSim's segmentation colour map, (n, 3) uint8 RGB, all rows distinct.
 
-    Channel levels in order: 255, 127, 63, 191, 31, 95, 159, 223, ... (each halving of [0, 255]
-    adds the midpoints, v = (2j + 1) * step - 1). Colours come in shells: shell m holds every
-    (r, g, b) whose largest level index is m, in lexicographic order of the level indices. Row 0 is
-    (255, 255, 255), row 1 (255, 255, 127), row 2 (255, 127, 255), as AirSim's colormap.npy starts.
+    Row i is the colour the server paints segmentation id i with, and the row i of the array the
+    client's `simGetSegmentationColorMap()` returns. The map is a cube of 140 channel levels
+    (`ASVSIM_COLOR_LEVELS`) walked in shells: shell k holds every (r, g, b) whose largest level
+    index is k (rows k**3 .. (k+1)**3 - 1), in the order `_shell_indices` documents. Row 0 is
+    (255, 255, 255), row 1 (255, 255, 127), row 8 (255, 255, 191).
     """
-    if n < 0:
-        raise ValueError(f"n must be >= 0, got {n}")
-    return _colormap_cached(int(n))
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 0 <= n <= COLORMAP_SIZE:
+        raise ValueError(f"n must be an integer in [0, {COLORMAP_SIZE}] (rows of the colour map), got {n!r}")
+    n = int(n)
+    shells = 1
+    while shells**3 < n:
+        shells += 1
+    return _colormap_shells(shells)[:n]
 
 
 def segmentation_names(objects: Sequence[SceneObject]) -> list[str]:
