@@ -13,6 +13,9 @@ from asvsim.rpc.settings import (
     load_settings,
     parse_settings,
 )
+from asvsim.sensors.factory import sensor_cfg_from_table
+from asvsim.sensors.gnss_cfg import GnssCfg
+from asvsim.sensors.lidar_cfg import LidarCfg
 
 # The settings of ASVSim's RL documentation (reference §4.2), with the doc's lowercase "range".
 RL_DOC = {
@@ -59,13 +62,15 @@ def test_rl_doc_settings_parse_with_the_original_meaning():
     lidar = v.sensor(SensorType.LIDAR, "")
     assert lidar is v.sensor(SensorType.LIDAR, "lidar1")
     p = lidar.params
-    assert (p.number_of_channels, p.measurements_per_cycle, p.rotations_per_second) == (1, 450, 1.0)
+    assert isinstance(p, LidarCfg) and p.name == "lidar1"  # the sensor's own config, no second type
+    assert (p.channels, p.measurements_per_cycle, p.rotations_per_s) == (1, 450, 1.0)
     assert p.range_m == 100.0  # lowercase "range" is not read (as in the original)
-    assert math.isclose(p.horizontal_fov_start, -math.pi) and math.isclose(p.vertical_fov_upper, math.radians(-2))
-    assert lidar.mount.z == -3.2
+    assert math.isclose(p.horizontal_fov_start_rad, -math.pi)
+    assert math.isclose(p.vertical_fov_upper_rad, math.radians(-2))
+    assert lidar.mount.p_bs_b[2] == -3.2 and p.mount == lidar.mount
     assert "Vehicles.Drone1.Sensors.lidar1.range" in s.unknown_keys
+    assert "Vehicles.Drone1.Sensors.lidar1.DataFrame" in s.ignored_keys
     assert "Vehicles.Drone1.RC" in s.ignored_keys
-    assert lidar.block["MeasurementsPerCycle"] == 450
     assert math.isnan(v.x)  # no X: PlayerStart / scenario start
     assert [c.name for c in v.cameras] == ["front_center", "front_right", "front_left", "bottom_center", "back_center"]
     assert s.text == json.dumps(RL_DOC)
@@ -116,7 +121,7 @@ def test_case_insensitive_vehicle_type_degrees_and_capture_settings():
     front = v.cameras[0]
     assert front.capture_for(0).width == 1400 and front.capture_for(3).height == 900
     back = next(c for c in v.cameras if c.name == "back_center")
-    assert back.capture_for(5).width == 64 and math.isclose(back.mount.yaw, math.pi)  # mount kept
+    assert back.capture_for(5).width == 64 and math.isclose(back.mount.yaw_rad, math.pi)  # mount kept
     assert "CameraDefaults.CaptureSettings[0].MotionBlurAmount" in s.ignored_keys
 
 
@@ -151,6 +156,50 @@ def test_bad_values_name_the_field(patch, message):
     obj = {"SimMode": "Vessel"} | patch
     with pytest.raises(ValueError, match=message):
         parse_settings(json.dumps(obj))
+
+
+LIDAR_BLOCK = {"SensorType": 6, "Enabled": True, "NumberOfChannels": 4, "MeasurementsPerCycle": 90,
+               "HorizontalFOVStart": -90, "HorizontalFOVEnd": 90, "Z": -2.0}  # fmt: skip
+
+
+def test_settings_scenario_tables_and_python_give_the_same_config():
+    s = parse_settings(json.dumps({"Vehicles": {"V": {"Sensors": {"l": LIDAR_BLOCK}}}}))
+    from_settings = s.vehicles[0].sensor(SensorType.LIDAR, "l").params
+    table = {"type": "lidar", "name": "l"} | {k: v for k, v in LIDAR_BLOCK.items() if k != "SensorType"}
+    from_table = sensor_cfg_from_table(table)
+    from_python = LidarCfg(
+        name="l", channels=4, measurements_per_cycle=90, horizontal_fov_start_rad=-math.pi / 2,
+        horizontal_fov_end_rad=math.pi / 2, mount=from_settings.mount,
+    )  # fmt: skip
+    assert from_settings == from_table == from_python
+    gps = parse_settings('{"OriginGeopoint": {"Latitude": 52.0}, "Vehicles": {"V": {"Sensors": '
+                         '{"g": {"SensorType": 3, "Enabled": true, "EphMin3d": 2.5}}}}}')  # fmt: skip
+    g = gps.vehicles[0].sensor(SensorType.GPS, "g").params
+    assert isinstance(g, GnssCfg) and g.eph_min_3d_m == 2.5 and g.origin.latitude_deg == 52.0
+
+
+@pytest.mark.parametrize(
+    "key,value",
+    [("NumberOfChannels", 1025), ("NumberOfChannels", 0), ("MeasurementsPerCycle", 0), ("Range", -1.0),
+     ("VerticalFOVUpper", 100.0), ("HorizontalFOVEnd", -120.0)],
+)  # fmt: skip
+def test_one_validation_for_every_entry_point(key, value):
+    """settings.json, a scenario table and Python kwargs reject the same values, naming the field."""
+    bad = LIDAR_BLOCK | {key: value}
+    with pytest.raises(ValueError, match=f"Vehicles.V.Sensors.l.{key} must"):
+        parse_settings(json.dumps({"Vehicles": {"V": {"Sensors": {"l": bad}}}}))
+    table = {"type": "lidar", "name": "l"} | {k: v for k, v in bad.items() if k != "SensorType"}
+    with pytest.raises(ValueError, match=f"sensors.l.{key} must"):
+        sensor_cfg_from_table(table)
+    good = sensor_cfg_from_table({"type": "lidar", "name": "l"} | {k: v for k, v in LIDAR_BLOCK.items()
+                                                                   if k != "SensorType"})  # fmt: skip
+    field_of_key = {"NumberOfChannels": "channels", "MeasurementsPerCycle": "measurements_per_cycle",
+                    "Range": "range_m", "VerticalFOVUpper": "vertical_fov_upper_rad",
+                    "HorizontalFOVEnd": "horizontal_fov_end_rad"}  # fmt: skip
+    f = field_of_key[key]
+    v = math.radians(value) if f.endswith("_rad") else value
+    with pytest.raises(ValueError, match=f"LidarCfg: {f} must"):
+        LidarCfg(**{**good.__dict__, f: v})
 
 
 def test_invalid_json_and_files(tmp_path):

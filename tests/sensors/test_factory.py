@@ -48,3 +48,15 @@ def test_scenario_table_errors_name_the_key():
         sensor_from_table({"type": "radar", "clutter": {"wind": 3}}, rng=np.random.default_rng(0))
     with pytest.raises(ValueError, match="image_size_px"):
         sensor_from_table({"type": "radar", "image_size_px": 0}, rng=np.random.default_rng(0))
+
+
+def test_a_vessels_tables_become_its_sensors_checked_before_any_is_made():
+    from asvsim.sensors.factory import sensors_from_tables
+
+    tables = [{"type": "lidar", "NumberOfChannels": 2}, {"type": "gnss", "name": "gps"}, {"type": "imu"}]
+    sensors = sensors_from_tables(tables, rng=np.random.default_rng(1))
+    assert [type(s) for s in sensors] == [Lidar, Gnss, Imu] and [s.name for s in sensors] == ["lidar", "gps", "imu"]
+    with pytest.raises(ValueError, match="unique"):
+        sensors_from_tables([{"type": "imu"}, {"type": "imu"}], rng=np.random.default_rng(1))
+    with pytest.raises(ValueError, match=r"sensors\[1\].lidar.NumberOfChannels must be an integer in \[1, 1024\]"):
+        sensors_from_tables([{"type": "imu"}, {"type": "lidar", "NumberOfChannels": 4096}], rng=np.random.default_rng())

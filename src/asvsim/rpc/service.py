@@ -31,7 +31,7 @@ from asvsim import __version__
 from asvsim.rpc import structs
 from asvsim.rpc.clock import ClockMode, SimClock
 from asvsim.rpc.server import MethodError, RpcServer
-from asvsim.rpc.settings import SensorType, Settings, VehicleSettings, default_settings
+from asvsim.rpc.settings import SensorSettings, SensorType, Settings, VehicleSettings, default_settings
 from asvsim.rpc.structs import decode_value
 from asvsim.sim import Simulator, VesselSpec, load_scenario
 from asvsim.world.scene import SemanticClass
@@ -223,24 +223,16 @@ class VesselService:
                     continue
                 sim.attach_sensor(v.name, sensor)
 
-    def _make_sensor(self, s: Any) -> Any:
+    def _make_sensor(self, s: SensorSettings) -> Any:
+        """The sensor of a parsed settings block (its config comes from the settings, parsed once)."""
+        from asvsim.sensors.factory import sensor_from_cfg
+        from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
+
         seed = int(self._rng.integers(0, 2**63 - 1))
-        rng = np.random.default_rng(seed)
-        if s.sensor_type == SensorType.LIDAR:
-            from asvsim.sensors.lidar import Lidar
-            from asvsim.sensors.lidar_cfg import LidarCfg
-
-            return Lidar(LidarCfg.from_airsim_settings(s.name, s.block), rng=rng)
-        if s.sensor_type == SensorType.GPS:
-            from asvsim.sensors.gnss import Gnss
-            from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
-
-            origin = GeoOrigin(**self._world_origin_geo())
-            return Gnss(GnssCfg.from_airsim_settings(s.name, s.block, origin), rng=rng)
-        from asvsim.sensors.imu import Imu
-        from asvsim.sensors.imu_cfg import ImuCfg
-
-        return Imu(ImuCfg.from_airsim_settings(s.name, s.block), rng=rng)
+        cfg = s.params
+        if isinstance(cfg, GnssCfg):  # the NED origin of the world, such that the player start is OriginGeopoint
+            cfg = replace(cfg, origin=GeoOrigin(**self._world_origin_geo()))
+        return sensor_from_cfg(cfg, rng=np.random.default_rng(seed))
 
     def _world_origin_geo(self) -> dict[str, float]:
         """Geodetic point of the world NED origin, such that the player start is OriginGeopoint."""
@@ -809,8 +801,8 @@ class VesselService:
                     width=cap.width,
                     height=cap.height,
                     fov_rad=cap.fov,
-                    p_sensor_b=(m.x, m.y, m.z),
-                    rpy_rad=(m.roll, m.pitch, m.yaw),
+                    p_sensor_b=m.p_bs_b,
+                    rpy_rad=(m.roll_rad, m.pitch_rad, m.yaw_rad),
                 )
             )
         try:
@@ -932,8 +924,9 @@ class VesselService:
             psi = st.eta_n[2]
             c, s = math.cos(psi), math.sin(psi)
             m = cam.mount
-            p = self._ned(np.array([st.eta_n[0] + c * m.x - s * m.y, st.eta_n[1] + s * m.x + c * m.y, m.z]))
-            q = structs.Quaternionr.from_euler(m.roll, m.pitch, psi + m.yaw)
+            mx, my, mz = m.p_bs_b
+            p = self._ned(np.array([st.eta_n[0] + c * mx - s * my, st.eta_n[1] + s * mx + c * my, mz]))
+            q = structs.Quaternionr.from_euler(m.roll_rad, m.pitch_rad, psi + m.yaw_rad)
             fov = cam.capture_for(0).fov
             cap = cam.capture_for(0)
             f = 1.0 / math.tan(fov / 2)

@@ -3,7 +3,9 @@
 `parse_settings(text)` turns the JSON into frozen dataclasses in SI units (angles converted from
 degrees to radians here, at the edge). Keys are case-sensitive as in the original. A wrong value
 raises `ValueError` naming the key path and what is allowed (``Vehicles.Drone1.Sensors.lidar1.
-NumberOfChannels must be an integer >= 1, got 'x'``). Keys the original reads but asvsim does not
+NumberOfChannels must be an integer in [1, 1024], got 'x'``). Sensor blocks are parsed by the sensor
+layer's one parser (`asvsim.sensors.factory.sensor_cfg_from_airsim`) into the sensors' own configs
+(`LidarCfg`, `GnssCfg`, `ImuCfg`), so the limits are the configs' own. Keys the original reads but asvsim does not
 model (view modes, lens settings, noise shaders, ...) are accepted and listed in
 `Settings.ignored_keys`; keys nobody knows are listed in `Settings.unknown_keys`, so a typo is
 visible without breaking a settings file written for ASVSim.
@@ -20,6 +22,13 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+from asvsim.sensors.config_check import POSE_KEYS, VIEW_KEYS, BlockReader
+from asvsim.sensors.factory import sensor_cfg_from_airsim
+from asvsim.sensors.frames import SensorMount
+from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
+from asvsim.sensors.imu_cfg import ImuCfg
+from asvsim.sensors.lidar_cfg import LidarCfg
 
 VEHICLE_TYPES = {
     "milliampere": "milliampere",
@@ -80,75 +89,24 @@ class ImageType(enum.IntEnum):
 
 
 @dataclass(frozen=True, kw_only=True)
-class MountPose:
-    """Mount on the vehicle: position in body NED (m), roll/pitch/yaw (rad)."""
-
-    x: float = 0.0
-    y: float = 0.0
-    z: float = 0.0
-    roll: float = 0.0
-    pitch: float = 0.0
-    yaw: float = 0.0
-
-
-@dataclass(frozen=True, kw_only=True)
-class LidarSettings:
-    """Lidar (SensorType 6) parameters; angles in rad, range in m, rates in Hz."""
-
-    number_of_channels: int = 16
-    range_m: float = 100.0
-    measurements_per_cycle: int = 512
-    rotations_per_second: float = 10.0
-    horizontal_fov_start: float = 0.0
-    horizontal_fov_end: float = 2 * math.pi
-    vertical_fov_upper: float = math.radians(10.0)
-    vertical_fov_lower: float = math.radians(-10.0)
-    update_frequency_hz: float = 10.0
-    limit_points: bool = True
-    generate_noise: bool = False
-    min_noise_standard_deviation: float = 0.0
-    noise_distance_scale: float = 1.0
-    external: bool = False
-
-
-@dataclass(frozen=True, kw_only=True)
-class GpsSettings:
-    """GNSS (SensorType 3) accuracy model: eph/epv (m), time constants (s), rates (Hz)."""
-
-    eph_initial: float = 100.0
-    eph_final: float = 0.1
-    epv_initial: float = 100.0
-    epv_final: float = 0.1
-    eph_time_constant: float = 0.9
-    epv_time_constant: float = 0.9
-    update_frequency_hz: float = 50.0
-    update_latency_s: float = 0.2
-    startup_delay_s: float = 1.0
-
-
-@dataclass(frozen=True, kw_only=True)
-class ImuSettings:
-    """IMU (SensorType 2) noise switches and parameters (AirSim units)."""
-
-    generate_noise: bool = False
-    angular_random_walk: float = 0.3
-    gyro_bias_stability_tau: float = 500.0
-    gyro_bias_stability: float = 4.6
-    velocity_random_walk: float = 0.24
-    accel_bias_stability_tau: float = 800.0
-    accel_bias_stability: float = 36.0
-
-
-@dataclass(frozen=True, kw_only=True)
 class SensorSettings:
-    """One sensor of a vehicle; `params` is the type-specific block (None for types not modelled)."""
+    """One sensor of a vehicle.
+
+    Attributes:
+        name: the key under `Sensors`.
+        sensor_type: AirSim SensorType.
+        enabled: `Enabled` (AirSim's default false).
+        mount: X, Y, Z (m), Roll, Pitch, Yaw (rad) on the vehicle.
+        params: the sensor's config (`LidarCfg`, `GnssCfg`, `ImuCfg`, built by
+            `asvsim.sensors.factory.sensor_cfg_from_airsim`); None for types asvsim does not model.
+            A GNSS config's origin is the OriginGeopoint (the geodetic point of the player start).
+    """
 
     name: str
     sensor_type: SensorType
     enabled: bool = False
-    mount: MountPose = field(default_factory=MountPose)
-    params: LidarSettings | GpsSettings | ImuSettings | None = None
-    block: dict[str, Any] = field(default_factory=dict, compare=False, repr=False)
+    mount: SensorMount = field(default_factory=SensorMount)
+    params: LidarCfg | GnssCfg | ImuCfg | None = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -166,7 +124,7 @@ class CameraSettings:
     """One camera: mount on the vehicle and capture settings per image type."""
 
     name: str
-    mount: MountPose = field(default_factory=MountPose)
+    mount: SensorMount = field(default_factory=SensorMount)
     capture: tuple[CaptureSettings, ...] = ()
     aliases: tuple[str, ...] = ()
 
@@ -243,119 +201,8 @@ class Settings:
 # ---- parsing helpers ------------------------------------------------------------------------------
 
 
-class _Reader:
-    """Reads typed keys of one JSON object, collecting unknown/ignored keys."""
-
-    def __init__(self, obj: Any, path: str, known: set[str], ignored: set[str], notes: dict[str, list[str]]):
-        if not isinstance(obj, dict):
-            raise ValueError(f"{path or 'settings'} must be a JSON object, got {type(obj).__name__}")
-        self.obj = obj
-        self.path = path
-        for key in obj:
-            where = f"{path}.{key}" if path else key
-            if key in ignored:
-                notes["ignored"].append(where)
-            elif key not in known:
-                notes["unknown"].append(where)
-
-    def _where(self, key: str) -> str:
-        return f"{self.path}.{key}" if self.path else key
-
-    def number(
-        self,
-        key: str,
-        default: float,
-        *,
-        lo: float | None = None,
-        hi: float | None = None,
-        strict_lo: bool = False,
-        nan_ok: bool = False,
-    ) -> float:
-        if key not in self.obj:
-            return default
-        v = self.obj[key]
-        if v is None and nan_ok:
-            return math.nan
-        rng = _range_text(lo, hi, strict_lo)
-        if isinstance(v, bool) or not isinstance(v, int | float):
-            raise ValueError(f"{self._where(key)} must be a number{rng}, got {v!r}")
-        v = float(v)
-        if (
-            not math.isfinite(v)
-            or (lo is not None and (v < lo or (strict_lo and v == lo)))
-            or (hi is not None and v > hi)
-        ):
-            raise ValueError(f"{self._where(key)} must be a finite number{rng}, got {v!r}")
-        return v
-
-    def integer(self, key: str, default: int, *, lo: int | None = None, hi: int | None = None) -> int:
-        if key not in self.obj:
-            return default
-        v = self.obj[key]
-        rng = _range_text(lo, hi, False)
-        if isinstance(v, bool) or not (isinstance(v, int) or (isinstance(v, float) and v.is_integer())):
-            raise ValueError(f"{self._where(key)} must be an integer{rng}, got {v!r}")
-        v = int(v)
-        if (lo is not None and v < lo) or (hi is not None and v > hi):
-            raise ValueError(f"{self._where(key)} must be an integer{rng}, got {v!r}")
-        return v
-
-    def boolean(self, key: str, default: bool) -> bool:
-        if key not in self.obj:
-            return default
-        v = self.obj[key]
-        if not isinstance(v, bool):
-            raise ValueError(f"{self._where(key)} must be true or false, got {v!r}")
-        return v
-
-    def string(self, key: str, default: str) -> str:
-        if key not in self.obj:
-            return default
-        v = self.obj[key]
-        if not isinstance(v, str):
-            raise ValueError(f"{self._where(key)} must be a string, got {v!r}")
-        return v
-
-    def obj_of(self, key: str) -> dict[str, Any]:
-        v = self.obj.get(key, {})
-        if not isinstance(v, dict):
-            raise ValueError(f"{self._where(key)} must be a JSON object, got {type(v).__name__}")
-        return v
-
-    def list_of(self, key: str) -> list[Any]:
-        v = self.obj.get(key, [])
-        if not isinstance(v, list):
-            raise ValueError(f"{self._where(key)} must be a JSON array, got {type(v).__name__}")
-        return v
-
-
-def _range_text(lo: float | None, hi: float | None, strict_lo: bool) -> str:
-    if lo is not None and hi is not None:
-        return f" in {'(' if strict_lo else '['}{lo:g}, {hi:g}]"
-    if lo is not None:
-        return f" {'>' if strict_lo else '>='} {lo:g}"
-    if hi is not None:
-        return f" <= {hi:g}"
-    return ""
-
-
-_POSE_KEYS = {"X", "Y", "Z", "Roll", "Pitch", "Yaw"}
-_VIEW_KEYS = {"External", "ExternalLocal", "DrawSensor", "DrawDebugPoints"}
-
-
-def _mount(r: _Reader) -> MountPose:
-    def nz(key: str) -> float:
-        v = r.number(key, 0.0, nan_ok=True)
-        return 0.0 if math.isnan(v) else v
-
-    return MountPose(
-        x=nz("X"),
-        y=nz("Y"),
-        z=nz("Z"),
-        roll=math.radians(nz("Roll")),
-        pitch=math.radians(nz("Pitch")),
-        yaw=math.radians(nz("Yaw")),
-    )
+_POSE_KEYS = set(POSE_KEYS)
+_VIEW_KEYS = set(VIEW_KEYS)
 
 
 _CAPTURE_KEYS = {"ImageType", "Width", "Height", "FOV_Degrees"}
@@ -384,7 +231,7 @@ MAX_IMAGE_SIDE = 8192
 def _captures(items: list[Any], path: str, notes: dict[str, list[str]]) -> tuple[CaptureSettings, ...]:
     out = []
     for i, item in enumerate(items):
-        r = _Reader(item, f"{path}[{i}]", _CAPTURE_KEYS, _CAPTURE_IGNORED, notes)
+        r = BlockReader(item, f"{path}[{i}]", _CAPTURE_KEYS, _CAPTURE_IGNORED, notes)
         out.append(
             CaptureSettings(
                 image_type=r.integer("ImageType", 0, lo=0, hi=10),
@@ -396,45 +243,12 @@ def _captures(items: list[Any], path: str, notes: dict[str, list[str]]) -> tuple
     return tuple(out)
 
 
-_LIDAR_KEYS = {
-    "NumberOfChannels",
-    "Range",
-    "MeasurementsPerCycle",
-    "RotationsPerSecond",
-    "HorizontalFOVStart",
-    "HorizontalFOVEnd",
-    "VerticalFOVUpper",
-    "VerticalFOVLower",
-    "UpdateFrequency",
-    "LimitPoints",
-    "GenerateNoise",
-    "MinNoiseStandardDeviation",
-    "NoiseDistanceScale",
-}
-_GPS_KEYS = {
-    "EphInitial",
-    "EphFinal",
-    "EpvInitial",
-    "EpvFinal",
-    "EPH_TimeConstant",
-    "EPV_TimeConstant",
-    "UpdateFrequency",
-    "UpdateLatency",
-    "StartupDelay",
-}
-_IMU_KEYS = {
-    "GenerateNoise",
-    "AngularRandomWalk",
-    "GyroBiasStabilityTau",
-    "GyroBiasStability",
-    "VelocityRandomWalk",
-    "AccelBiasStabilityTau",
-    "AccelBiasStability",
-}
 _SENSOR_IGNORED = _VIEW_KEYS | {"ExternalController", "DataFrame", "ReportFrequency"}
+_MODELLED = {SensorType.LIDAR, SensorType.GPS, SensorType.IMU}
 
 
-def _sensor(name: str, obj: Any, path: str, notes: dict[str, list[str]]) -> SensorSettings:
+def _sensor(name: str, obj: Any, path: str, origin: GeoOrigin, notes: dict[str, list[str]]) -> SensorSettings:
+    """A sensor block: the config of a modelled type from the sensor layer's one parser."""
     if not isinstance(obj, dict):
         raise ValueError(f"{path} must be a JSON object, got {type(obj).__name__}")
     st = obj.get("SensorType")
@@ -442,65 +256,18 @@ def _sensor(name: str, obj: Any, path: str, notes: dict[str, list[str]]) -> Sens
     if isinstance(st, bool) or not isinstance(st, int) or st not in SensorType._value2member_map_:
         raise ValueError(f"{path}.SensorType must be one of {allowed}; got {st!r}")
     stype = SensorType(st)
-    extra = {SensorType.LIDAR: _LIDAR_KEYS, SensorType.GPS: _GPS_KEYS, SensorType.IMU: _IMU_KEYS}
-    known = {"SensorType", "Enabled"} | _POSE_KEYS | extra.get(stype, set())
-    ignored = _SENSOR_IGNORED if stype in extra else _SENSOR_IGNORED | (set(obj) - known)
-    r = _Reader(obj, path, known, ignored, notes)
-    params: LidarSettings | GpsSettings | ImuSettings | None = None
-    if stype == SensorType.LIDAR:
-        upper = r.number("VerticalFOVUpper", 10.0, lo=-90.0, hi=90.0)
-        lower = r.number("VerticalFOVLower", -10.0, lo=-90.0, hi=90.0)
-        if lower > upper:
-            raise ValueError(f"{path}.VerticalFOVLower ({lower:g}) must be <= VerticalFOVUpper ({upper:g})")
-        start = r.number("HorizontalFOVStart", 0.0, lo=-360.0, hi=360.0)
-        end = r.number("HorizontalFOVEnd", 360.0, lo=-360.0, hi=360.0)
-        if end <= start:
-            raise ValueError(f"{path}.HorizontalFOVEnd ({end:g}) must be > HorizontalFOVStart ({start:g})")
-        params = LidarSettings(
-            number_of_channels=r.integer("NumberOfChannels", 16, lo=1, hi=1024),
-            range_m=r.number("Range", 100.0, lo=0.0, strict_lo=True),
-            measurements_per_cycle=r.integer("MeasurementsPerCycle", 512, lo=1, hi=1_000_000),
-            rotations_per_second=r.number("RotationsPerSecond", 10.0, lo=0.0, strict_lo=True),
-            horizontal_fov_start=math.radians(start),
-            horizontal_fov_end=math.radians(end),
-            vertical_fov_upper=math.radians(upper),
-            vertical_fov_lower=math.radians(lower),
-            update_frequency_hz=r.number("UpdateFrequency", 10.0, lo=0.0, strict_lo=True),
-            limit_points=r.boolean("LimitPoints", True),
-            generate_noise=r.boolean("GenerateNoise", False),
-            min_noise_standard_deviation=r.number("MinNoiseStandardDeviation", 0.0, lo=0.0),
-            noise_distance_scale=r.number("NoiseDistanceScale", 1.0, lo=0.0),
-            external=r.boolean("External", False),
-        )
-    elif stype == SensorType.GPS:
-        params = GpsSettings(
-            eph_initial=r.number("EphInitial", 100.0, lo=0.0),
-            eph_final=r.number("EphFinal", 0.1, lo=0.0),
-            epv_initial=r.number("EpvInitial", 100.0, lo=0.0),
-            epv_final=r.number("EpvFinal", 0.1, lo=0.0),
-            eph_time_constant=r.number("EPH_TimeConstant", 0.9, lo=0.0),
-            epv_time_constant=r.number("EPV_TimeConstant", 0.9, lo=0.0),
-            update_frequency_hz=r.number("UpdateFrequency", 50.0, lo=0.0, strict_lo=True),
-            update_latency_s=r.number("UpdateLatency", 0.2, lo=0.0),
-            startup_delay_s=r.number("StartupDelay", 1.0, lo=0.0),
-        )
-    elif stype == SensorType.IMU:
-        params = ImuSettings(
-            generate_noise=r.boolean("GenerateNoise", False),
-            angular_random_walk=r.number("AngularRandomWalk", 0.3, lo=0.0),
-            gyro_bias_stability_tau=r.number("GyroBiasStabilityTau", 500.0, lo=0.0),
-            gyro_bias_stability=r.number("GyroBiasStability", 4.6, lo=0.0),
-            velocity_random_walk=r.number("VelocityRandomWalk", 0.24, lo=0.0),
-            accel_bias_stability_tau=r.number("AccelBiasStabilityTau", 800.0, lo=0.0),
-            accel_bias_stability=r.number("AccelBiasStability", 36.0, lo=0.0),
-        )
+    if stype in _MODELLED:
+        params = sensor_cfg_from_airsim(name, obj, origin=origin, path=path, notes=notes)
+        r = BlockReader(obj, path, set(obj), set(), None)  # keys noted by the sensor's parser
+    else:
+        params = None
+        r = BlockReader(obj, path, {"SensorType", "Enabled"} | _POSE_KEYS, _SENSOR_IGNORED | set(obj), notes)
     return SensorSettings(
         name=name,
         sensor_type=stype,
         enabled=r.boolean("Enabled", False),
-        mount=_mount(r),
+        mount=r.mount(),
         params=params,
-        block=dict(obj),
     )
 
 
@@ -516,9 +283,9 @@ def _camera(
     notes: dict[str, list[str]],
     base: CameraSettings | None = None,
 ) -> CameraSettings:
-    r = _Reader(obj, path, _CAMERA_KEYS, _CAMERA_IGNORED, notes)
+    r = BlockReader(obj, path, _CAMERA_KEYS, _CAMERA_IGNORED, notes)
     caps = _captures(r.list_of("CaptureSettings"), f"{path}.CaptureSettings", notes) or defaults
-    mount = _mount(r) if (set(r.obj) & _POSE_KEYS or base is None) else base.mount
+    mount = r.mount() if (set(r.obj) & _POSE_KEYS or base is None) else base.mount
     return CameraSettings(name=name, mount=mount, capture=caps, aliases=base.aliases if base else ())
 
 
@@ -550,11 +317,11 @@ def builtin_cameras(length_m: float = 5.0, defaults: tuple[CaptureSettings, ...]
     """
     bow, stern = 0.45 * length_m, -0.45 * length_m
     mounts = {
-        "front_center": MountPose(x=bow, z=-2.0),
-        "front_right": MountPose(x=bow, y=0.5, z=-2.0),
-        "front_left": MountPose(x=bow, y=-0.5, z=-2.0),
-        "bottom_center": MountPose(z=0.5, pitch=-math.pi / 2),
-        "back_center": MountPose(x=stern, z=-2.0, yaw=math.pi),
+        "front_center": SensorMount(p_bs_b=(bow, 0.0, -2.0)),
+        "front_right": SensorMount(p_bs_b=(bow, 0.5, -2.0)),
+        "front_left": SensorMount(p_bs_b=(bow, -0.5, -2.0)),
+        "bottom_center": SensorMount(p_bs_b=(0.0, 0.0, 0.5), pitch_rad=-math.pi / 2),
+        "back_center": SensorMount(p_bs_b=(stern, 0.0, -2.0), yaw_rad=math.pi),
     }
     return tuple(
         CameraSettings(name=n, mount=mounts[n], capture=defaults, aliases=a) for n, a in VESSEL_CAMERA_ALIASES.items()
@@ -562,10 +329,10 @@ def builtin_cameras(length_m: float = 5.0, defaults: tuple[CaptureSettings, ...]
 
 
 def _vehicle(
-    name: str, obj: Any, defaults: tuple[CaptureSettings, ...], notes: dict[str, list[str]]
+    name: str, obj: Any, defaults: tuple[CaptureSettings, ...], origin: GeoOrigin, notes: dict[str, list[str]]
 ) -> VehicleSettings:
     path = f"Vehicles.{name}"
-    r = _Reader(obj, path, _VEHICLE_KEYS, _VEHICLE_IGNORED, notes)
+    r = BlockReader(obj, path, _VEHICLE_KEYS, _VEHICLE_IGNORED, notes)
     vt = r.string("VehicleType", "MilliAmpere")
     if vt.lower() not in VEHICLE_TYPES:
         raise ValueError(
@@ -573,7 +340,7 @@ def _vehicle(
         )
     vtype = VEHICLE_TYPES[vt.lower()]
     hydro_obj = r.obj_of("HydroDynamics")
-    hr = _Reader(hydro_obj, f"{path}.HydroDynamics", {"hydrodynamics_engine"}, set(), notes)
+    hr = BlockReader(hydro_obj, f"{path}.HydroDynamics", {"hydrodynamics_engine"}, set(), notes)
     default_engine = "MarinerHydrodynamics" if vtype == "mariner" else "FossenCurrent"
     engine = hr.string("hydrodynamics_engine", default_engine if not hydro_obj else "")
     if engine not in HYDRO_ENGINES:
@@ -581,7 +348,7 @@ def _vehicle(
             f'{path}.HydroDynamics.hydrodynamics_engine must be one of "", "FossenCurrent", '
             f'"MarinerHydrodynamics"; got {engine!r}'
         )
-    sensors = tuple(_sensor(sn, so, f"{path}.Sensors.{sn}", notes) for sn, so in r.obj_of("Sensors").items())
+    sensors = tuple(_sensor(sn, so, f"{path}.Sensors.{sn}", origin, notes) for sn, so in r.obj_of("Sensors").items())
     cams = {c.name: c for c in builtin_cameras(5.0, defaults)}
     for cn, co in r.obj_of("Cameras").items():
         canonical = next((k for k, a in VESSEL_CAMERA_ALIASES.items() if cn == k or cn in a), cn)
@@ -647,17 +414,17 @@ def parse_settings(text: str) -> Settings:
     except json.JSONDecodeError as exc:
         raise ValueError(f"settings.json is not valid JSON: {exc}") from exc
     notes: dict[str, list[str]] = {"ignored": [], "unknown": []}
-    r = _Reader(obj, "", _TOP_KEYS, _TOP_IGNORED, notes)
+    r = BlockReader(obj, "", _TOP_KEYS, _TOP_IGNORED, notes)
     mode = r.string("SimMode", "Vessel")
     if mode != "Vessel":
         raise ValueError(f'SimMode must be "Vessel" (asvsim simulates vessels only); got {mode!r}')
     clock = r.string("ClockType", "")
     if clock not in CLOCK_TYPES:
         raise ValueError(f'ClockType must be one of "", "ScalableClock", "SteppableClock"; got {clock!r}')
-    geo = _Reader(r.obj_of("OriginGeopoint"), "OriginGeopoint", {"Latitude", "Longitude", "Altitude"}, set(), notes)
-    wind = _Reader(r.obj_of("Wind"), "Wind", {"X", "Y", "Z"}, set(), notes)
+    geo = BlockReader(r.obj_of("OriginGeopoint"), "OriginGeopoint", {"Latitude", "Longitude", "Altitude"}, set(), notes)
+    wind = BlockReader(r.obj_of("Wind"), "Wind", {"X", "Y", "Z"}, set(), notes)
     cam_defaults_obj = r.obj_of("CameraDefaults")
-    cd = _Reader(
+    cd = BlockReader(
         cam_defaults_obj,
         "CameraDefaults",
         {"CaptureSettings"},
@@ -666,7 +433,12 @@ def parse_settings(text: str) -> Settings:
     )
     defaults = _captures(cd.list_of("CaptureSettings"), "CameraDefaults.CaptureSettings", notes)
     vehicles_obj = r.obj_of("Vehicles")
-    vehicles = tuple(_vehicle(n, o, defaults, notes) for n, o in vehicles_obj.items())
+    origin = GeoOrigin(
+        latitude_deg=geo.number("Latitude", 47.641468, lo=-90.0, hi=90.0),
+        longitude_deg=geo.number("Longitude", -122.140165, lo=-180.0, hi=180.0),
+        altitude_m=geo.number("Altitude", 122.0),
+    )
+    vehicles = tuple(_vehicle(n, o, defaults, origin, notes) for n, o in vehicles_obj.items())
     if not vehicles:
         vehicles = (VehicleSettings(name="MilliAmpere", cameras=builtin_cameras(5.0, defaults)),)
     return Settings(
@@ -676,9 +448,9 @@ def parse_settings(text: str) -> Settings:
         clock_speed=r.number("ClockSpeed", 1.0, lo=0.0, hi=1e6, strict_lo=True),
         local_host_ip=r.string("LocalHostIp", ""),
         api_server_port=r.integer("ApiServerPort", 41451, lo=0, hi=65535),
-        origin_latitude=geo.number("Latitude", 47.641468, lo=-90.0, hi=90.0),
-        origin_longitude=geo.number("Longitude", -122.140165, lo=-180.0, hi=180.0),
-        origin_altitude=geo.number("Altitude", 122.0),
+        origin_latitude=origin.latitude_deg,
+        origin_longitude=origin.longitude_deg,
+        origin_altitude=origin.altitude_m,
         wind_n=(wind.number("X", 0.0), wind.number("Y", 0.0), wind.number("Z", 0.0)),
         camera_defaults=defaults,
         vehicles=vehicles,

@@ -12,6 +12,15 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from asvsim.sensors.config_check import (
+    COMMON_KEYS,
+    POSE_KEYS,
+    SENSOR_IGNORED_KEYS,
+    BlockReader,
+    build_with_keys,
+    is_finite_number,
+    raise_problems,
+)
 from asvsim.sensors.frames import SensorMount
 
 
@@ -73,12 +82,16 @@ class GnssCfg:
     mount: SensorMount = field(default_factory=SensorMount)
 
     def __post_init__(self) -> None:
-        """Validate every field; raises ValueError naming the field and the allowed values."""
-        err = []
+        """Validate every field; raises `FieldProblems` (a ValueError) naming the fields and the limits."""
+        raise_problems("GnssCfg", self.problems())
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, what is wrong) for every field outside its limits (the one GNSS validation)."""
+        out: list[tuple[str, str]] = []
         for nm in ("eph_time_constant_s", "epv_time_constant_s", "update_frequency_hz"):
             v = getattr(self, nm)
-            if not (math.isfinite(v) and v > 0):
-                err.append(f"{nm} must be a finite number > 0, got {v!r}")
+            if not (is_finite_number(v) and v > 0):
+                out.append((nm, f"must be a finite number > 0, got {v!r}"))
         for nm in (
             "eph_initial_m",
             "epv_initial_m",
@@ -90,40 +103,61 @@ class GnssCfg:
             "startup_delay_s",
         ):
             v = getattr(self, nm)
-            if not (math.isfinite(v) and v >= 0):
-                err.append(f"{nm} must be a finite number >= 0, got {v!r}")
-        if err:
-            raise ValueError("GnssCfg: " + "; ".join(err))
+            if not (is_finite_number(v) and v >= 0):
+                out.append((nm, f"must be a finite number >= 0, got {v!r}"))
+        if not isinstance(self.origin, GeoOrigin):
+            out.append(("origin", f"must be a GeoOrigin, got {type(self.origin).__name__}"))
+        if not isinstance(self.mount, SensorMount):
+            out.append(("mount", f"must be a SensorMount, got {type(self.mount).__name__}"))
+        return out
 
     @property
     def update_period_s(self) -> float:
         """Seconds between reports."""
         return 1.0 / self.update_frequency_hz
 
-    @staticmethod
-    def from_airsim_settings(name: str, block: Mapping[str, Any], origin: GeoOrigin | None = None) -> GnssCfg:
-        """Build from an AirSim settings.json sensor block (keys as AirSim's GpsSimpleParams reads them)."""
-        d = GnssCfg()
+    @classmethod
+    def from_airsim_settings(
+        cls,
+        name: str,
+        block: Mapping[str, Any],
+        origin: GeoOrigin | None = None,
+        *,
+        path: str | None = None,
+        notes: dict[str, list[str]] | None = None,
+        strict: bool = False,
+    ) -> GnssCfg:
+        """Build from an AirSim settings.json sensor block (keys as AirSim's GpsSimpleParams reads them).
 
-        def num(key: str, default: float) -> float:
-            v = block.get(key, default)
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise ValueError(f"Sensors.{name}.{key} must be a number, got {v!r}")
-            return float(v)
-
-        return GnssCfg(
-            name=name,
-            origin=origin if origin is not None else GeoOrigin(),
-            eph_time_constant_s=num("EPH_TimeConstant", d.eph_time_constant_s),
-            epv_time_constant_s=num("EPV_TimeConstant", d.epv_time_constant_s),
-            eph_initial_m=num("EphInitial", d.eph_initial_m),
-            epv_initial_m=num("EpvInitial", d.epv_initial_m),
-            eph_final_m=num("EphFinal", d.eph_final_m),
-            epv_final_m=num("EpvFinal", d.epv_final_m),
-            eph_min_3d_m=num("EphMin3d", d.eph_min_3d_m),
-            eph_min_2d_m=num("EphMin2d", d.eph_min_2d_m),
-            update_latency_s=num("UpdateLatency", d.update_latency_s),
-            update_frequency_hz=num("UpdateFrequency", d.update_frequency_hz),
-            startup_delay_s=num("StartupDelay", d.startup_delay_s),
-            mount=SensorMount(p_bs_b=(num("X", 0.0), num("Y", 0.0), num("Z", 0.0))),
+        `origin` is the geodetic point of the NED origin (default `GeoOrigin()`); the antenna sits
+        at X, Y, Z (its orientation has no effect). `path`, `notes`, `strict` as
+        `LidarCfg.from_airsim_settings`.
+        """
+        where = path if path is not None else f"Sensors.{name}"
+        r = BlockReader(block, where, AIRSIM_KEYS | COMMON_KEYS, SENSOR_IGNORED_KEYS, notes, strict=strict)
+        d = cls()
+        values = {f: r.number(k, getattr(d, f)) for f, k in AIRSIM_KEY_OF_FIELD.items()}
+        mount = SensorMount(p_bs_b=r.mount().p_bs_b)
+        return build_with_keys(
+            lambda: cls(name=name, origin=origin if origin is not None else GeoOrigin(), mount=mount, **values),
+            where,
+            AIRSIM_KEY_OF_FIELD,
         )
+
+
+#: AirSim settings key of each field that one is read from.
+AIRSIM_KEY_OF_FIELD = {
+    "eph_time_constant_s": "EPH_TimeConstant",
+    "epv_time_constant_s": "EPV_TimeConstant",
+    "eph_initial_m": "EphInitial",
+    "epv_initial_m": "EpvInitial",
+    "eph_final_m": "EphFinal",
+    "epv_final_m": "EpvFinal",
+    "eph_min_3d_m": "EphMin3d",
+    "eph_min_2d_m": "EphMin2d",
+    "update_latency_s": "UpdateLatency",
+    "update_frequency_hz": "UpdateFrequency",
+    "startup_delay_s": "StartupDelay",
+}
+#: AirSim keys of a GPS block that asvsim reads.
+AIRSIM_KEYS = frozenset(AIRSIM_KEY_OF_FIELD.values()) | POSE_KEYS

@@ -13,6 +13,15 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from asvsim.sensors.config_check import (
+    COMMON_KEYS,
+    POSE_KEYS,
+    SENSOR_IGNORED_KEYS,
+    BlockReader,
+    build_with_keys,
+    is_finite_number,
+    raise_problems,
+)
 from asvsim.sensors.frames import SensorMount
 
 #: standard gravity AirSim uses, m/s^2.
@@ -54,53 +63,98 @@ class ImuCfg:
     mount: SensorMount = field(default_factory=SensorMount)
 
     def __post_init__(self) -> None:
-        """Validate every field; raises ValueError naming the field and the allowed values."""
-        err = []
+        """Validate every field; raises `FieldProblems` (a ValueError) naming the fields and the limits."""
+        raise_problems("ImuCfg", self.problems())
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, what is wrong) for every field outside its limits (the one IMU validation)."""
+        out: list[tuple[str, str]] = []
         for nm in ("gyro_arw", "gyro_bias_stability", "accel_vrw", "accel_bias_stability"):
             v = getattr(self, nm)
-            if not (math.isfinite(v) and v >= 0):
-                err.append(f"{nm} must be a finite number >= 0, got {v!r}")
+            if not (is_finite_number(v) and v >= 0):
+                out.append((nm, f"must be a finite number >= 0, got {v!r}"))
         for nm in ("gyro_tau_s", "accel_tau_s", "min_sample_time_s", "update_frequency_hz"):
             v = getattr(self, nm)
-            if not (math.isfinite(v) and v > 0):
-                err.append(f"{nm} must be a finite number > 0, got {v!r}")
+            if not (is_finite_number(v) and v > 0):
+                out.append((nm, f"must be a finite number > 0, got {v!r}"))
         for nm in ("gyro_turn_on_bias", "accel_turn_on_bias"):
             v = getattr(self, nm)
-            if len(v) != 3 or not all(math.isfinite(x) for x in v):
-                err.append(f"{nm} must be three finite numbers, got {v!r}")
-        if err:
-            raise ValueError("ImuCfg: " + "; ".join(err))
+            if len(v) != 3 or not all(is_finite_number(x) for x in v):
+                out.append((nm, f"must be three finite numbers, got {v!r}"))
+        if not isinstance(self.generate_noise, bool):
+            out.append(("generate_noise", f"must be true or false, got {self.generate_noise!r}"))
+        if not isinstance(self.mount, SensorMount):
+            out.append(("mount", f"must be a SensorMount, got {type(self.mount).__name__}"))
+        return out
 
     @property
     def update_period_s(self) -> float:
         """Seconds between outputs."""
         return 1.0 / self.update_frequency_hz
 
-    @staticmethod
-    def from_airsim_settings(name: str, block: Mapping[str, Any]) -> ImuCfg:
-        """Build from an AirSim settings.json sensor block (AirSim units, converted as AirSim does)."""
-        d = ImuCfg()
+    @classmethod
+    def from_airsim_settings(
+        cls,
+        name: str,
+        block: Mapping[str, Any],
+        *,
+        path: str | None = None,
+        notes: dict[str, list[str]] | None = None,
+        strict: bool = False,
+    ) -> ImuCfg:
+        """Build from an AirSim settings.json sensor block (AirSim units, converted as AirSim does).
 
-        def num(key: str) -> float | None:
-            v = block.get(key)
-            if v is None:
-                return None
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise ValueError(f"Sensors.{name}.{key} must be a number, got {v!r}")
-            return float(v)
+        The IMU sits at X, Y, Z (its orientation is not modelled). `path`, `notes`, `strict` as
+        `LidarCfg.from_airsim_settings`.
+        """
+        where = path if path is not None else f"Sensors.{name}"
+        r = BlockReader(block, where, AIRSIM_KEYS | COMMON_KEYS, SENSOR_IGNORED_KEYS, notes, strict=strict)
+        d = cls()
+        nan = math.nan
+        arw, gbs, vrw, abs_, gtau, atau = (
+            r.number(k, nan)
+            for k in (
+                "AngularRandomWalk",
+                "GyroBiasStability",
+                "VelocityRandomWalk",
+                "AccelBiasStability",
+                "GyroBiasStabilityTau",
+                "AccelBiasStabilityTau",
+            )
+        )
 
-        arw, gbs, vrw, abs_ = (
-            num(k) for k in ("AngularRandomWalk", "GyroBiasStability", "VelocityRandomWalk", "AccelBiasStability")
+        def pick(v: float, default: float, scale: float = 1.0) -> float:
+            return default if math.isnan(v) else v * scale
+
+        deg_s = math.pi / 180.0
+        generate_noise = r.boolean("GenerateNoise", d.generate_noise)
+        mount = SensorMount(p_bs_b=r.mount().p_bs_b)
+        return build_with_keys(
+            lambda: cls(
+                name=name,
+                generate_noise=generate_noise,
+                gyro_arw=pick(arw, d.gyro_arw, deg_s / math.sqrt(3600.0)),
+                gyro_bias_stability=pick(gbs, d.gyro_bias_stability, deg_s / 3600.0),
+                gyro_tau_s=pick(gtau, d.gyro_tau_s),
+                accel_vrw=pick(vrw, d.accel_vrw, GRAVITY / 1.0e3),
+                accel_bias_stability=pick(abs_, d.accel_bias_stability, 1e-6 * GRAVITY),
+                accel_tau_s=pick(atau, d.accel_tau_s),
+                mount=mount,
+            ),
+            where,
+            AIRSIM_KEY_OF_FIELD,
         )
-        gtau, atau = num("GyroBiasStabilityTau"), num("AccelBiasStabilityTau")
-        return ImuCfg(
-            name=name,
-            generate_noise=bool(block.get("GenerateNoise", False)),
-            gyro_arw=d.gyro_arw if arw is None else arw / math.sqrt(3600.0) * math.pi / 180.0,
-            gyro_bias_stability=d.gyro_bias_stability if gbs is None else gbs / 3600.0 * math.pi / 180.0,
-            gyro_tau_s=d.gyro_tau_s if gtau is None else gtau,
-            accel_vrw=d.accel_vrw if vrw is None else vrw * GRAVITY / 1.0e3,
-            accel_bias_stability=d.accel_bias_stability if abs_ is None else abs_ * 1e-6 * GRAVITY,
-            accel_tau_s=d.accel_tau_s if atau is None else atau,
-            mount=SensorMount(p_bs_b=(num("X") or 0.0, num("Y") or 0.0, num("Z") or 0.0)),
-        )
+
+
+#: AirSim settings key of each field that one is read from (AirSim units, converted).
+AIRSIM_KEY_OF_FIELD = {
+    "generate_noise": "GenerateNoise",
+    "gyro_arw": "AngularRandomWalk",
+    "gyro_bias_stability": "GyroBiasStability",
+    "gyro_tau_s": "GyroBiasStabilityTau",
+    "accel_vrw": "VelocityRandomWalk",
+    "accel_bias_stability": "AccelBiasStability",
+    "accel_tau_s": "AccelBiasStabilityTau",
+}
+#: AirSim keys of an IMU block that asvsim reads.
+AIRSIM_KEYS = frozenset(AIRSIM_KEY_OF_FIELD.values()) | POSE_KEYS

@@ -1,7 +1,9 @@
 """LiDAR configuration (AirSim `SensorType` 6, as ASVSim's settings.json describes it).
 
 Internally SI (m, s, rad); `LidarCfg.from_airsim_settings` converts an AirSim sensor block
-(degrees, Hz) at the edge. Defaults are AirSim's for a non-multirotor vehicle.
+(degrees, Hz) at the edge, for settings.json and scenario files alike. Defaults are AirSim's for a
+non-multirotor vehicle. `LidarCfg.problems()` is the one validation: whichever way a config is
+built (settings.json, scenario table, Python), the same limits apply.
 """
 
 from __future__ import annotations
@@ -11,7 +13,21 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from asvsim.sensors.config_check import (
+    COMMON_KEYS,
+    POSE_KEYS,
+    SENSOR_IGNORED_KEYS,
+    BlockReader,
+    build_with_keys,
+    is_finite_number,
+    raise_problems,
+)
 from asvsim.sensors.frames import SensorMount
+
+#: Most channels (lasers) a LiDAR may have.
+MAX_CHANNELS = 1024
+#: Most measurements per revolution a LiDAR may have.
+MAX_MEASUREMENTS_PER_CYCLE = 1_000_000
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -59,35 +75,75 @@ class LidarCfg:
     water_returns: bool = False
 
     def __post_init__(self) -> None:
-        """Validate every field; raises ValueError naming the field and the allowed values."""
-        errors = []
-        if not isinstance(self.channels, int) or self.channels < 1:
-            errors.append(f"channels must be an integer >= 1, got {self.channels!r}")
-        if not isinstance(self.measurements_per_cycle, int) or self.measurements_per_cycle < 1:
-            errors.append(f"measurements_per_cycle must be an integer >= 1, got {self.measurements_per_cycle!r}")
-        if not (self.range_m > 0 and math.isfinite(self.range_m)):
-            errors.append(f"range_m must be a finite number > 0 (metres), got {self.range_m!r}")
-        if not (self.rotations_per_s > 0 and math.isfinite(self.rotations_per_s)):
-            errors.append(f"rotations_per_s must be > 0, got {self.rotations_per_s!r}")
-        for nm in ("horizontal_fov_start_rad", "horizontal_fov_end_rad"):
-            if not math.isfinite(getattr(self, nm)):
-                errors.append(f"{nm} must be finite (rad)")
-        for nm in ("vertical_fov_upper_rad", "vertical_fov_lower_rad"):
+        """Validate every field; raises `FieldProblems` (a ValueError) naming the fields and the limits."""
+        raise_problems("LidarCfg", self.problems())
+
+    def problems(self) -> list[tuple[str, str]]:
+        """(field, what is wrong) for every field outside its limits (the one LiDAR validation)."""
+        out: list[tuple[str, str]] = []
+
+        def integer(nm: str, hi: int) -> None:
             v = getattr(self, nm)
-            if not (math.isfinite(v) and -math.pi / 2 <= v <= math.pi / 2):
-                errors.append(f"{nm} must be in [-pi/2, pi/2] rad, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:
+                out.append((nm, f"must be an integer in [1, {hi}], got {v!r}"))
+
+        def positive(nm: str, unit: str) -> None:
+            v = getattr(self, nm)
+            if not (is_finite_number(v) and v > 0):
+                out.append((nm, f"must be a finite number > 0{unit}, got {v!r}"))
+
+        def angle(nm: str, limit_deg: float) -> bool:
+            v = getattr(self, nm)
+            ok = is_finite_number(v) and abs(v) <= math.radians(limit_deg) + 1e-12
+            if not ok:
+                got = f"{math.degrees(v):g} deg" if is_finite_number(v) else repr(v)
+                out.append((nm, f"must be in [-{limit_deg:g}, {limit_deg:g}] deg, got {got}"))
+            return ok
+
+        integer("channels", MAX_CHANNELS)
+        integer("measurements_per_cycle", MAX_MEASUREMENTS_PER_CYCLE)
+        positive("range_m", " (metres)")
+        positive("rotations_per_s", " (revolutions per second)")
+        h_ok = angle("horizontal_fov_start_rad", 360.0) & angle("horizontal_fov_end_rad", 360.0)
+        v_ok = angle("vertical_fov_upper_rad", 90.0) & angle("vertical_fov_lower_rad", 90.0)
+        start, end = self.horizontal_fov_start_rad, self.horizontal_fov_end_rad
+        if h_ok and isinstance(self.measurements_per_cycle, int) and self.measurements_per_cycle > 1 and end <= start:
+            out.append(
+                (
+                    "horizontal_fov_end_rad",
+                    f"must be > the start of the horizontal FOV for more than one measurement per cycle, got "
+                    f"start {math.degrees(start):g} deg, end {math.degrees(end):g} deg",
+                )
+            )
+        upper, lower = self.vertical_fov_upper_rad, self.vertical_fov_lower_rad
+        if v_ok and self.channel_elevations_rad is None and isinstance(self.channels, int) and self.channels > 1:
+            if lower > upper:
+                out.append(
+                    (
+                        "vertical_fov_lower_rad",
+                        f"must be <= the upper vertical FOV for more than one channel, got lower "
+                        f"{math.degrees(lower):g} deg, upper {math.degrees(upper):g} deg",
+                    )
+                )
         if self.channel_elevations_rad is not None:
             ce = self.channel_elevations_rad
-            if len(ce) != self.channels or not all(math.isfinite(v) and abs(v) <= math.pi / 2 for v in ce):
-                errors.append(
-                    f"channel_elevations_rad must hold `channels` ({self.channels}) angles in [-pi/2, pi/2], got {ce!r}"
+            if len(ce) != self.channels or not all(is_finite_number(v) and abs(v) <= math.pi / 2 for v in ce):
+                out.append(
+                    (
+                        "channel_elevations_rad",
+                        f"must hold `channels` ({self.channels}) angles in [-pi/2, pi/2] rad, got {ce!r}",
+                    )
                 )
-        if not (self.min_noise_std_m >= 0):
-            errors.append(f"min_noise_std_m must be >= 0 (metres), got {self.min_noise_std_m!r}")
-        if not (self.noise_distance_scale >= 0):
-            errors.append(f"noise_distance_scale must be >= 0, got {self.noise_distance_scale!r}")
-        if errors:
-            raise ValueError("LidarCfg: " + "; ".join(errors))
+        if not (is_finite_number(self.min_noise_std_m) and self.min_noise_std_m >= 0):
+            out.append(("min_noise_std_m", f"must be a finite number >= 0 (metres), got {self.min_noise_std_m!r}"))
+        if not (is_finite_number(self.noise_distance_scale) and self.noise_distance_scale >= 0):
+            out.append(("noise_distance_scale", f"must be a finite number >= 0, got {self.noise_distance_scale!r}"))
+        for nm in ("generate_noise", "water_returns"):
+            if not isinstance(getattr(self, nm), bool):
+                out.append((nm, f"must be true or false, got {getattr(self, nm)!r}"))
+        if not isinstance(self.mount, SensorMount):
+            out.append(("mount", f"must be a SensorMount, got {type(self.mount).__name__}"))
+        return out
 
     @property
     def update_period_s(self) -> float:
@@ -99,39 +155,70 @@ class LidarCfg:
         """Rays per revolution, `channels * measurements_per_cycle`."""
         return self.channels * self.measurements_per_cycle
 
-    @staticmethod
-    def from_airsim_settings(name: str, block: Mapping[str, Any]) -> LidarCfg:
-        """Build from an AirSim settings.json sensor block (degrees, metres; case-sensitive keys)."""
+    @classmethod
+    def from_airsim_settings(
+        cls,
+        name: str,
+        block: Mapping[str, Any],
+        *,
+        path: str | None = None,
+        notes: dict[str, list[str]] | None = None,
+        strict: bool = False,
+    ) -> LidarCfg:
+        """Build from an AirSim settings.json sensor block (degrees, metres; case-sensitive keys).
 
-        def num(key: str, default: float) -> float:
-            v = block.get(key, default)
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise ValueError(f"Sensors.{name}.{key} must be a number, got {v!r}")
-            return float(v)
+        Args:
+            name: sensor name (the key under `Sensors`).
+            block: the block; keys of `AIRSIM_KEYS` are read, `AIRSIM_IGNORED_KEYS` accepted.
+            path: key path for messages (default "Sensors.<name>").
+            notes: collects ignored / unknown key paths ({"ignored": [], "unknown": []}).
+            strict: unknown keys raise (scenario tables) instead of being noted.
 
-        def integer(key: str, default: int) -> int:
-            v = block.get(key, default)
-            if isinstance(v, bool) or not isinstance(v, int):
-                raise ValueError(f"Sensors.{name}.{key} must be an integer, got {v!r}")
-            return v
+        Raises ValueError naming the key (`path.NumberOfChannels must be an integer in [1, 1024]`).
+        """
+        where = path if path is not None else f"Sensors.{name}"
+        r = BlockReader(block, where, AIRSIM_KEYS | COMMON_KEYS, AIRSIM_IGNORED_KEYS, notes, strict=strict)
+        d = cls()
 
-        return LidarCfg(
-            name=name,
-            channels=integer("NumberOfChannels", 16),
-            measurements_per_cycle=integer("MeasurementsPerCycle", 512),
-            range_m=num("Range", 100.0),
-            rotations_per_s=num("RotationsPerSecond", 10.0),
-            horizontal_fov_start_rad=math.radians(num("HorizontalFOVStart", 0.0)),
-            horizontal_fov_end_rad=math.radians(num("HorizontalFOVEnd", 360.0)),
-            vertical_fov_upper_rad=math.radians(num("VerticalFOVUpper", 10.0)),
-            vertical_fov_lower_rad=math.radians(num("VerticalFOVLower", -10.0)),
-            mount=SensorMount(
-                p_bs_b=(num("X", 0.0), num("Y", 0.0), num("Z", 0.0)),
-                roll_rad=math.radians(num("Roll", 0.0)),
-                pitch_rad=math.radians(num("Pitch", 0.0)),
-                yaw_rad=math.radians(num("Yaw", 0.0)),
-            ),
-            generate_noise=bool(block.get("GenerateNoise", False)),
-            min_noise_std_m=num("MinNoiseStandardDeviation", 0.0),
-            noise_distance_scale=num("NoiseDistanceScale", 1.0),
-        )
+        def deg(key: str, default_rad: float) -> float:
+            return math.radians(r.number(key, math.degrees(default_rad)))
+
+        def build() -> LidarCfg:
+            return cls(
+                name=name,
+                channels=r.integer("NumberOfChannels", d.channels),
+                measurements_per_cycle=r.integer("MeasurementsPerCycle", d.measurements_per_cycle),
+                range_m=r.number("Range", d.range_m),
+                rotations_per_s=r.number("RotationsPerSecond", d.rotations_per_s),
+                horizontal_fov_start_rad=deg("HorizontalFOVStart", d.horizontal_fov_start_rad),
+                horizontal_fov_end_rad=deg("HorizontalFOVEnd", d.horizontal_fov_end_rad),
+                vertical_fov_upper_rad=deg("VerticalFOVUpper", d.vertical_fov_upper_rad),
+                vertical_fov_lower_rad=deg("VerticalFOVLower", d.vertical_fov_lower_rad),
+                mount=r.mount(),
+                generate_noise=r.boolean("GenerateNoise", d.generate_noise),
+                min_noise_std_m=r.number("MinNoiseStandardDeviation", d.min_noise_std_m),
+                noise_distance_scale=r.number("NoiseDistanceScale", d.noise_distance_scale),
+            )
+
+        return build_with_keys(build, where, AIRSIM_KEY_OF_FIELD)
+
+
+#: AirSim settings key of each field that one is read from.
+AIRSIM_KEY_OF_FIELD = {
+    "channels": "NumberOfChannels",
+    "measurements_per_cycle": "MeasurementsPerCycle",
+    "range_m": "Range",
+    "rotations_per_s": "RotationsPerSecond",
+    "horizontal_fov_start_rad": "HorizontalFOVStart",
+    "horizontal_fov_end_rad": "HorizontalFOVEnd",
+    "vertical_fov_upper_rad": "VerticalFOVUpper",
+    "vertical_fov_lower_rad": "VerticalFOVLower",
+    "generate_noise": "GenerateNoise",
+    "min_noise_std_m": "MinNoiseStandardDeviation",
+    "noise_distance_scale": "NoiseDistanceScale",
+}
+#: AirSim keys of a LiDAR block that asvsim reads.
+AIRSIM_KEYS = frozenset(AIRSIM_KEY_OF_FIELD.values()) | POSE_KEYS
+#: AirSim keys of a LiDAR block that asvsim accepts without effect: the update rate and point
+#: limit of Unreal's partial scans (asvsim casts one full revolution per 1 / RotationsPerSecond).
+AIRSIM_IGNORED_KEYS = SENSOR_IGNORED_KEYS | {"UpdateFrequency", "LimitPoints"}

@@ -9,10 +9,13 @@ simulation, not a vendor specification.
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Any, Literal
 
+from asvsim.sensors.config_check import BlockReader
 from asvsim.sensors.frames import SensorMount
 
 #: default elevations of the radar's emulating scan, degrees (clipped to the vertical beam).
@@ -210,3 +213,33 @@ class RadarCfg:
     def wavelength_m(self) -> float:
         """Carrier wavelength, metres."""
         return C_LIGHT / self.frequency_hz
+
+    @classmethod
+    def from_table(cls, name: str, table: Mapping[str, Any], *, path: str | None = None) -> RadarCfg:
+        """A `RadarCfg` from a scenario-file table: field names in SI units, `horizontal_beamwidth_deg`
+        / `vertical_beamwidth_deg` for the beam angles in degrees, optional `X, Y, Z` mount (m,
+        default z -5) and a `clutter` sub-table of `ClutterCfg` fields (`wind_from_deg` in degrees).
+        Keys `type` and `name` are the table's own. Unknown keys raise ValueError naming the key."""
+        where = path if path is not None else f"sensors.{name}"
+        fields = {f.name for f in dataclasses.fields(cls)} - {"name", "clutter", "mount"}
+        deg = {
+            "horizontal_beamwidth_deg": "horizontal_beamwidth_rad",
+            "vertical_beamwidth_deg": "vertical_beamwidth_rad",
+        }
+        r = BlockReader(table, where, fields | set(deg) | {"type", "name", "clutter", "X", "Y", "Z"}, strict=True)
+        kw: dict[str, Any] = {k: v for k, v in table.items() if k in fields}
+        for k, rad in deg.items():
+            if k in table:
+                kw[rad] = math.radians(r.number(k, 0.0))
+        if kw.get("scan_elevations_rad") is not None:
+            kw["scan_elevations_rad"] = tuple(float(e) for e in kw["scan_elevations_rad"])
+        cfields = {f.name for f in dataclasses.fields(ClutterCfg)}
+        cr = BlockReader(r.obj_of("clutter"), f"{where}.clutter", cfields | {"wind_from_deg"}, strict=True)
+        ckw = {k: v for k, v in cr.obj.items() if k in cfields}
+        if "wind_from_deg" in cr.obj:
+            ckw["wind_from_rad"] = math.radians(cr.number("wind_from_deg", 0.0))
+        mount = SensorMount(p_bs_b=(r.number("X", 0.0), r.number("Y", 0.0), r.number("Z", -5.0)))
+        try:
+            return cls(name=name, clutter=ClutterCfg(**ckw), mount=mount, **kw)
+        except TypeError as exc:  # a wrong type inside a dataclass
+            raise ValueError(f"{where}: {exc}") from exc
