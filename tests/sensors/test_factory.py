@@ -59,4 +59,5 @@ def test_a_vessels_tables_become_its_sensors_checked_before_any_is_made():
     with pytest.raises(ValueError, match="unique"):
         sensors_from_tables([{"type": "imu"}, {"type": "imu"}], rng=np.random.default_rng(1))
     with pytest.raises(ValueError, match=r"sensors\[1\].lidar.NumberOfChannels must be an integer in \[1, 1024\]"):
-        sensors_from_tables([{"type": "imu"}, {"type": "lidar", "NumberOfChannels": 4096}], rng=np.random.default_rng())
+        bad = [{"type": "imu"}, {"type": "lidar", "NumberOfChannels": 4096}]
+        sensors_from_tables(bad, rng=np.random.default_rng(1))
