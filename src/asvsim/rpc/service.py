@@ -107,13 +107,6 @@ def _check_world_xy(x: float, y: float) -> None:
         raise ValueError(f"pose.position must be within +-{MAX_POSITION_M:g} m")
 
 
-def _release_rig(rig: Any) -> None:
-    """Free a camera rig's GL resources (on the render thread), if it has any."""
-    release = getattr(rig, "release", None)
-    if callable(release):
-        release()
-
-
 def _nan_pose() -> structs.Pose:
     nan = math.nan
     return structs.Pose(_v3(nan, nan, nan), structs.Quaternionr(nan, nan, nan, nan))
@@ -280,8 +273,8 @@ class VesselService:
 
     def _release_cameras(self) -> None:
         """Free the renderers (on the render thread)."""
-        for rig in self._cameras.values():
-            _release_rig(rig)
+        for sensor in self._cameras.values():
+            sensor.release()
         self._cameras.clear()
 
     def _on_render_thread(self, fn: Any) -> Any:
@@ -784,33 +777,22 @@ class VesselService:
 
     # ---- cameras ---------------------------------------------------------------------------------
 
-    def _rig(self, vehicle: str) -> Any:
+    def _camera_sensor(self, vehicle: str) -> Any:
+        """The vessel's `CameraSensor` with the settings' cameras (made at the first image request)."""
         if vehicle in self._cameras:
             return self._cameras[vehicle]
         try:
-            from asvsim.sensors.camera import CameraConfig, CameraRig
+            from asvsim.sensors.camera import CameraSensor
         except ImportError as exc:
             raise MethodError(f"cameras are not available in this asvsim build ({exc})") from exc
-        cams = []
-        for c in self._vehicles[vehicle].cameras:
-            cap = c.capture_for(0)
-            m = c.mount
-            cams.append(
-                CameraConfig(
-                    name=c.name,
-                    width=cap.width,
-                    height=cap.height,
-                    fov_rad=cap.fov,
-                    p_sensor_b=m.p_bs_b,
-                    rpy_rad=(m.roll_rad, m.pitch_rad, m.yaw_rad),
-                )
-            )
+        cams = [c.config_for(0) for c in self._vehicles[vehicle].cameras]
+        sensor = CameraSensor(cams, name="cameras")
         try:
-            rig = CameraRig(self.sim.scene.static_mesh(), self.sim.all_objects(), cams)
+            sensor.rig(self.sim, vehicle)
         except Exception as exc:  # noqa: BLE001 - no GL context, etc.
             raise MethodError(f"camera rendering is not available on this machine: {exc}") from exc
-        self._cameras[vehicle] = rig
-        return rig
+        self._cameras[vehicle] = sensor
+        return sensor
 
     def _camera_settings(self, vehicle: str, camera: str) -> Any:
         for c in self._vehicles[vehicle].cameras:
@@ -841,24 +823,17 @@ class VesselService:
                 pixels_as_float=req.pixels_as_float,
                 time_stamp=self.stamp_ns(),
             )
-        rig = self._rig(vehicle)
-        cap = cam.capture_for(req.image_type)
-        cfg = rig.config(cam.name)
-        if (cfg.width, cfg.height, cfg.fov_rad) != (cap.width, cap.height, cap.fov):
-            rig.set_camera(cfg.with_resolution(cap.width, cap.height, cap.fov))
-        st = self.sim.vessel_state(vehicle)
+        sensor = self._camera_sensor(vehicle)
         try:
-            data = rig.capture(
-                cam.name,
-                st.eta_n,
-                time_s=self.sim.time_s,
-                dynamic_mesh=self.sim.dynamic_meshes(),
-                image_types=(req.image_type,),
-                objects=self.sim.all_objects(),
-            )
-        except Exception as exc:  # a GL failure: drop the rig so that the next call starts afresh
+            rig = sensor.rig(self.sim, vehicle)
+            want = cam.config_for(req.image_type)
+            cfg = rig.config(cam.name)
+            if (cfg.width, cfg.height, cfg.fov_rad) != (want.width, want.height, want.fov_rad):
+                rig.set_camera(cfg.with_resolution(want.width, want.height, want.fov_rad))
+            data = sensor.capture(self.sim, vehicle, cam.name, (req.image_type,))
+        except Exception as exc:  # a GL failure: drop the renderers so that the next call starts afresh
             self._cameras.pop(vehicle, None)
-            _release_rig(rig)
+            sensor.release()
             raise MethodError(f"rendering camera {cam.name} failed: {type(exc).__name__}: {exc}") from exc
         q = data.orientation_wxyz
         common = dict(
@@ -927,8 +902,8 @@ class VesselService:
             mx, my, mz = m.p_bs_b
             p = self._ned(np.array([st.eta_n[0] + c * mx - s * my, st.eta_n[1] + s * mx + c * my, mz]))
             q = structs.Quaternionr.from_euler(m.roll_rad, m.pitch_rad, psi + m.yaw_rad)
-            fov = cam.capture_for(0).fov
             cap = cam.capture_for(0)
+            fov = cap.fov_rad
             f = 1.0 / math.tan(fov / 2)
             aspect = cap.width / cap.height
             proj = (

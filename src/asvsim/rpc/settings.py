@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from asvsim.sensors.camera_cfg import CameraConfig, CaptureCfg, ImageType  # noqa: F401 (ImageType: re-exported)
 from asvsim.sensors.config_check import POSE_KEYS, VIEW_KEYS, BlockReader
 from asvsim.sensors.factory import sensor_cfg_from_airsim
 from asvsim.sensors.frames import SensorMount
@@ -69,22 +70,6 @@ class SensorType(enum.IntEnum):
     WIFI = 11
 
 
-class ImageType(enum.IntEnum):
-    """ASVSim's ImageType ids (not PyPI cosysairsim 3.5.0's, which renumbers 10 and 11)."""
-
-    SCENE = 0
-    DEPTH_PLANAR = 1
-    DEPTH_PERSPECTIVE = 2
-    DEPTH_VIS = 3
-    DISPARITY_NORMALIZED = 4
-    SEGMENTATION = 5
-    SURFACE_NORMALS = 6
-    INFRARED = 7
-    OPTICAL_FLOW = 8
-    OPTICAL_FLOW_VIS = 9
-    ANNOTATION = 10
-
-
 # ---- value types ----------------------------------------------------------------------------------
 
 
@@ -109,14 +94,8 @@ class SensorSettings:
     params: LidarCfg | GnssCfg | ImuCfg | None = None
 
 
-@dataclass(frozen=True, kw_only=True)
-class CaptureSettings:
-    """Capture settings of one image type of a camera: pixels, horizontal field of view (rad)."""
-
-    image_type: int = 0
-    width: int = 256
-    height: int = 144
-    fov: float = math.pi / 2
+#: One CaptureSettings entry (the camera layer's `CaptureCfg`: image_type, width, height, fov_rad).
+CaptureSettings = CaptureCfg
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -125,7 +104,7 @@ class CameraSettings:
 
     name: str
     mount: SensorMount = field(default_factory=SensorMount)
-    capture: tuple[CaptureSettings, ...] = ()
+    capture: tuple[CaptureCfg, ...] = ()
     aliases: tuple[str, ...] = ()
 
     def capture_for(self, image_type: int) -> CaptureSettings:
@@ -134,10 +113,14 @@ class CameraSettings:
         if image_type in by_type:
             return by_type[image_type]
         if 0 in by_type:
-            return CaptureSettings(
-                image_type=image_type, width=by_type[0].width, height=by_type[0].height, fov=by_type[0].fov
+            return CaptureCfg(
+                image_type=image_type, width=by_type[0].width, height=by_type[0].height, fov_rad=by_type[0].fov_rad
             )
-        return CaptureSettings(image_type=image_type)
+        return CaptureCfg(image_type=image_type)
+
+    def config_for(self, image_type: int = 0) -> CameraConfig:
+        """The camera's config (mount, and the resolution and FOV of `image_type`'s capture settings)."""
+        return CameraConfig.from_mount(self.name, self.mount, self.capture_for(image_type))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -181,7 +164,7 @@ class Settings:
     origin_longitude: float = -122.140165
     origin_altitude: float = 122.0
     wind_n: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    camera_defaults: tuple[CaptureSettings, ...] = ()
+    camera_defaults: tuple[CaptureCfg, ...] = ()
     vehicles: tuple[VehicleSettings, ...] = ()
     text: str = "{}"
     ignored_keys: tuple[str, ...] = ()
@@ -205,42 +188,8 @@ _POSE_KEYS = set(POSE_KEYS)
 _VIEW_KEYS = set(VIEW_KEYS)
 
 
-_CAPTURE_KEYS = {"ImageType", "Width", "Height", "FOV_Degrees"}
-_CAPTURE_IGNORED = {
-    "AutoExposureSpeed",
-    "AutoExposureBias",
-    "AutoExposureMaxBrightness",
-    "AutoExposureMinBrightness",
-    "MotionBlurAmount",
-    "MotionBlurMax",
-    "TargetGamma",
-    "ProjectionMode",
-    "OrthoWidth",
-    "ChromaticAberrationScale",
-    "IgnoreMarked",
-    "LumenGIEnable",
-    "LumenReflectionEnable",
-    "LumenFinalQuality",
-    "LumenSceneDetail",
-    "LumenSceneLightningDetail",
-}
-#: Largest image side (pixels) a settings file may ask for.
-MAX_IMAGE_SIDE = 8192
-
-
-def _captures(items: list[Any], path: str, notes: dict[str, list[str]]) -> tuple[CaptureSettings, ...]:
-    out = []
-    for i, item in enumerate(items):
-        r = BlockReader(item, f"{path}[{i}]", _CAPTURE_KEYS, _CAPTURE_IGNORED, notes)
-        out.append(
-            CaptureSettings(
-                image_type=r.integer("ImageType", 0, lo=0, hi=10),
-                width=r.integer("Width", 256, lo=1, hi=MAX_IMAGE_SIDE),
-                height=r.integer("Height", 144, lo=1, hi=MAX_IMAGE_SIDE),
-                fov=math.radians(r.number("FOV_Degrees", 90.0, lo=0.0, hi=179.0, strict_lo=True)),
-            )
-        )
-    return tuple(out)
+def _captures(items: list[Any], path: str, notes: dict[str, list[str]]) -> tuple[CaptureCfg, ...]:
+    return tuple(CaptureCfg.from_airsim_settings(item, f"{path}[{i}]", notes) for i, item in enumerate(items))
 
 
 _SENSOR_IGNORED = _VIEW_KEYS | {"ExternalController", "DataFrame", "ReportFrequency"}
@@ -279,7 +228,7 @@ def _camera(
     name: str,
     obj: Any,
     path: str,
-    defaults: tuple[CaptureSettings, ...],
+    defaults: tuple[CaptureCfg, ...],
     notes: dict[str, list[str]],
     base: CameraSettings | None = None,
 ) -> CameraSettings:
@@ -308,7 +257,7 @@ _VEHICLE_IGNORED = {
 }
 
 
-def builtin_cameras(length_m: float = 5.0, defaults: tuple[CaptureSettings, ...] = ()) -> tuple[CameraSettings, ...]:
+def builtin_cameras(length_m: float = 5.0, defaults: tuple[CaptureCfg, ...] = ()) -> tuple[CameraSettings, ...]:
     """The five vessel cameras (body NED mounts, m / rad) for a hull of `length_m`.
 
     front_center at the bow 2 m above the water looking ahead; front_right / front_left 0.5 m to
@@ -329,7 +278,7 @@ def builtin_cameras(length_m: float = 5.0, defaults: tuple[CaptureSettings, ...]
 
 
 def _vehicle(
-    name: str, obj: Any, defaults: tuple[CaptureSettings, ...], origin: GeoOrigin, notes: dict[str, list[str]]
+    name: str, obj: Any, defaults: tuple[CaptureCfg, ...], origin: GeoOrigin, notes: dict[str, list[str]]
 ) -> VehicleSettings:
     path = f"Vehicles.{name}"
     r = BlockReader(obj, path, _VEHICLE_KEYS, _VEHICLE_IGNORED, notes)
