@@ -6,7 +6,7 @@
 | radar | `RadarCfg`, `ClutterCfg` (`radar_cfg`) | `Radar` (`radar`) | `RadarData` (`radar_data`), `RadarDetections` |
 | GNSS | `GnssCfg`, `GeoOrigin` (`gnss_cfg`) | `Gnss` (`gnss`) | `GnssData`, `GnssFixType` (`gnss_data`) |
 | IMU | `ImuCfg` (`imu_cfg`) | `Imu` (`imu`) | `ImuData` (`imu_data`) |
-| camera | `CameraConfig`, `CaptureCfg` (`camera_cfg`) | `CameraSensor`, `CameraRig` (`camera`) | `CameraData` (`camera_data`) |
+| camera | `CameraConfig` (`camera_cfg`) | `CameraSensor`, `CameraRig` (`camera`) | `CameraData` (`camera_data`) |
 
 The camera's `ImageType` lives in `camera_cfg`, a sensor update's `CameraCaptures` in `camera_data`.
 Every sensor has `name`, `update_period_s`, `reset()`, `update(sim, vessel_name, t)` (the
@@ -64,6 +64,6 @@ __all__ = [
     "sensor_from_table", "sensors_from_tables",
 ]  # fmt: skip
 __all__ += [
-    "CameraCaptures", "CameraConfig", "CameraData", "CameraRig", "CaptureCfg", "CameraSensor", "ImageType", "default_vessel_cameras",
-    "segmentation_colormap",
+    "CameraCaptures", "CameraConfig", "CameraData", "CameraRig", "CameraSensor", "CaptureCfg", "ImageType",
+    "default_vessel_cameras", "segmentation_colormap",
 ]  # fmt: skip
