@@ -2,8 +2,8 @@
 
 `atomic_write(path, data)` writes to a temporary file in the same folder, flushes and fsyncs it and
 renames it over `path`, so a reader (or a resumed run) sees either the old file, or the complete new
-one, never a half-written file. Temporary names start with `.tmp-` and are removed by
-`remove_temporaries()` when a run resumes.
+one, never a half-written file. Temporary names are `.tmp-<name>.<pid>`; a resumed dataset removes
+its own leftovers (`asvsim.datasets.folder.remove_own_temporaries`), never anyone else's.
 
 `encode_png()` is a small PNG encoder (zlib level 3 by default, PNG "Up" filter on every row) whose bytes are a
 pure function of the pixels (no timestamps, no metadata), so equal images give equal files.
@@ -16,7 +16,10 @@ import json
 import os
 import struct
 import zlib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import IO
 
 import numpy as np
 
@@ -35,20 +38,27 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
     os.replace(tmp, p)
 
 
+@contextmanager
+def atomic_open(path: str | os.PathLike) -> Iterator[IO[str]]:
+    """A text file (UTF-8, "\\n" line ends) that replaces `path` atomically when the block ends
+    without an error; on an error the temporary is removed and `path` is left as it was."""
+    p = Path(path)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.parent / f"{TMP_PREFIX}{p.name}.{os.getpid()}"
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="\n") as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, p)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
 def atomic_write_json(path: str | os.PathLike, obj: object) -> None:
     """Atomically write `obj` as canonical JSON (sorted keys, 1-space indent, trailing newline)."""
     atomic_write(path, (json.dumps(obj, sort_keys=True, indent=1) + "\n").encode())
-
-
-def remove_temporaries(root: str | os.PathLike) -> int:
-    """Delete leftover temporary files under `root` (from a killed run); returns how many."""
-    n = 0
-    for dirpath, _dirs, files in os.walk(root):
-        for f in files:
-            if f.startswith(TMP_PREFIX):
-                os.remove(os.path.join(dirpath, f))
-                n += 1
-    return n
 
 
 def sha256_file(path: str | os.PathLike) -> str:
