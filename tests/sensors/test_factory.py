@@ -61,3 +61,35 @@ def test_a_vessels_tables_become_its_sensors_checked_before_any_is_made():
     with pytest.raises(ValueError, match=r"sensors\[1\].lidar.NumberOfChannels must be an integer in \[1, 1024\]"):
         bad = [{"type": "imu"}, {"type": "lidar", "NumberOfChannels": 4096}]
         sensors_from_tables(bad, rng=np.random.default_rng(1))
+
+
+def test_the_sensor_tables_of_a_scenario_file_become_sensors(tmp_path):
+    from asvsim.sensors.factory import sensors_from_tables
+    from asvsim.sim import load_scenario
+
+    path = tmp_path / "s.toml"
+    path.write_text(
+        """
+name = "s"
+[world]
+water = { box = [0.0, 0.0, 500.0, 500.0, 0.0] }
+depth_m = 10.0
+[[vessels]]
+name = "V"
+type = "milliampere"
+pose = [0.0, 0.0, 0.0]
+[[vessels.sensors]]
+type = "lidar"
+name = "top"
+NumberOfChannels = 4
+Z = -3.0
+[[vessels.sensors]]
+type = "radar"
+range_m = 1500.0
+"""
+    )
+    (spec,) = load_scenario(path).vessels
+    lidar, radar = sensors_from_tables(spec.sensors, rng=np.random.default_rng(0))
+    assert isinstance(lidar, Lidar) and lidar.name == "top" and lidar.cfg.channels == 4
+    assert lidar.cfg.mount.p_bs_b == (0.0, 0.0, -3.0)
+    assert isinstance(radar, Radar) and radar.cfg.range_m == 1500.0
