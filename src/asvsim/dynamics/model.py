@@ -137,6 +137,9 @@ class VesselDynamics:
         for k, t in enumerate(params.thrusters):
             thr[k] = (t.x_m, t.y_m, t.max_thrust_n, t.min_thrust_n, t.max_angle_rad, t.tau_thrust_s, t.tau_angle_s)
         self._thr = thr
+        self._thrust_low = np.array(
+            [-1.0 if (t.reversible and not self._original) else 0.0 for t in params.thrusters]
+        )
         w = params.wind
         if params.model == "fossen":
             self._M = np.array(params.mass_matrix, dtype=float)
@@ -213,8 +216,7 @@ class VesselDynamics:
     # ------------------------------------------------------------------ commands
     def control_limits(self) -> tuple[np.ndarray, np.ndarray]:
         """Allowed normalised thrust range per thruster: (low (K,), high (K,))."""
-        low = np.array([-1.0 if (t.reversible and not self._original) else 0.0 for t in self.params.thrusters])
-        return low, np.ones(self.n_thrusters)
+        return self._thrust_low.copy(), np.ones(self.n_thrusters)
 
     def validate_controls(self, thrust: np.ndarray | list, angle: np.ndarray | list,
                           n: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -223,6 +225,23 @@ class VesselDynamics:
         thrust: s in [0, 1], or [-1, 1] for reversible thrusters in paper mode.
         angle: a in [0, 1], 0.5 straight ahead.
         """
+        K = self.n_thrusters
+        t_arr = np.asarray(thrust, dtype=float)
+        a_arr = np.asarray(angle, dtype=float)
+        # Fast path (one call per physics step in simulator loops): well-shaped, in-range commands
+        # pass with two comparisons each; anything else goes through the detailed checks below,
+        # which name the field. NaN fails both comparisons, so it takes the detailed path too.
+        if (t_arr.ndim in (1, 2) and a_arr.ndim in (1, 2) and t_arr.shape[-1] == K and a_arr.shape[-1] == K
+                and (t_arr >= self._thrust_low).all() and (t_arr <= 1.0).all()
+                and (a_arr >= 0.0).all() and (a_arr <= 1.0).all()):
+            t2 = t_arr.reshape(-1, K)
+            a2 = a_arr.reshape(-1, K)
+            if n is None or (t2.shape[0] == n and a2.shape[0] == n):
+                return np.array(t2, dtype=float, order="C"), np.array(a2, dtype=float, order="C")
+        return self._validate_slow(thrust, angle, n)
+
+    def _validate_slow(self, thrust: np.ndarray | list, angle: np.ndarray | list,
+                       n: int | None) -> tuple[np.ndarray, np.ndarray]:
         K = self.n_thrusters
         low, high = self.control_limits()
         out = []
