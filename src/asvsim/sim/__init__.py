@@ -6,11 +6,16 @@
     sim.step(100)                                   # 100 x physics_dt (0.01 s default)
     sim.vessel_state("Vessel1").eta_n
 
-See `asvsim.sim.simulator` for the full API and `asvsim.sim.scenario` for the scenario file format.
+`Simulator` is the one-world case of the batched core `asvsim.sim.core.WorldCore` (the vector
+environment runs the same core with N worlds). See `asvsim.sim.simulator` for the full API and
+`asvsim.sim.scenario` for the scenario file format.
 """
 
+from .core import WorldCore, WorldStatic
 from .scenario import DisturbanceSpec, Scenario, VesselSpec, load_scenario, parse_scenario
-from .simulator import CollisionInfo, Sensor, SimSnapshot, Simulator, VesselState
+from .sensor_protocol import Sensor, SimulatorView, StatefulSensor
+from .simulator import SimSnapshot, Simulator
+from .types import CollisionInfo, VesselState
 
 __all__ = [
     "CollisionInfo",
@@ -19,8 +24,12 @@ __all__ = [
     "Sensor",
     "SimSnapshot",
     "Simulator",
+    "SimulatorView",
+    "StatefulSensor",
     "VesselSpec",
     "VesselState",
+    "WorldCore",
+    "WorldStatic",
     "load_scenario",
     "parse_scenario",
 ]

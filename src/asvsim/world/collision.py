@@ -13,6 +13,7 @@ API
     hit = footprint_contact(footprint_n, polygon, name, instance_id, semantic)  # vs one shape
     ground = grounding_contact(scene, footprint_n, centre_n, draft_m)
     hit, obj, grounded = checker.check_batch(footprints_n, air_draft_m, draft_m)   # N hulls at once
+    geom = checker.clearance_geometry(air_draft_m, draft_m)  # shapely.distance(geom, pt) = clearance
 
 `Contact` carries the object's name, instance id and semantic class, the impact point (centroid of
 the overlap), the contact normal (unit, world NED, pointing from the obstacle towards the hull, z
@@ -88,6 +89,7 @@ class StaticCollider:
             shapely.prepare(poly)
         self._tree = shapely.STRtree(self._polys)
         self._trees: dict[tuple[float, float], tuple[shapely.STRtree, list[Polygon]]] = {}
+        self._clear_geoms: dict[tuple[float, float], shapely.Geometry | None] = {}
 
     def clearance(self, xy_n: np.ndarray, air_draft_m: float, draft_m: float) -> float:
         """Distance (m) from point `xy_n` to the nearest static object whose z-range overlaps a hull
@@ -106,6 +108,23 @@ class StaticCollider:
         pt = Point(float(xy_n[0]), float(xy_n[1]))
         _, dist = strtree.query_nearest(pt, return_distance=True, all_matches=False)
         return float(dist[0])
+
+    def clearance_geometry(self, air_draft_m: float, draft_m: float) -> shapely.Geometry | None:
+        """One geometry of the static objects whose z-range overlaps a hull of this air draft and
+        draft (None if there is none): `shapely.distance(geometry, point)` equals `clearance`, and
+        an array of them (one per world) answers many worlds in one vectorised call."""
+        key = (float(air_draft_m), float(draft_m))
+        cache = self._clear_geoms
+        if key not in cache:
+            polys = [
+                poly for poly, i in zip(self._polys, self._idx, strict=True)
+                if self.scene.objects[i].overlaps_z(-air_draft_m, draft_m)
+            ]  # fmt: skip
+            geom = shapely.multipolygons(polys) if polys else None
+            if geom is not None:
+                shapely.prepare(geom)
+            cache[key] = geom
+        return cache[key]
 
     def check_batch(
         self, footprints_n: np.ndarray, air_draft_m: np.ndarray | float, draft_m: np.ndarray | float

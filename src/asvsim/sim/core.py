@@ -1,0 +1,656 @@
+"""The batched world core: a static model apart from batched state, one step for B worlds.
+
+Every world that asvsim steps goes through this module: `Simulator` is the core with B = 1 (plus
+sensors and its API), `asvsim.envs.PortNavigationVectorEnv` the core with B = N.
+
+Model (what does not change within an episode; `WorldCore.model_*` members):
+    worlds[b]     `WorldStatic`: the scene, its `StaticCollider`, its constant depth (or None)
+    vessels[b][v] `VesselSlot`: name, `VesselDynamics` (parameters, mode), air draft, hull radius
+    traffic[b]    tuple of `TrafficObject` (the plan: poses are functions of time, or model NPCs)
+State (arrays with a leading batch axis over the B x V vessel slots, slot s = b V + v):
+    x (BV, S)             vessel states (`VesselDynamics` layout; S = the largest state size)
+    thrust, angle (BV, K) commands in force
+    steps (B,)            physics steps since the world's reset (clock: steps x physics_dt)
+    dist (BV, 6)          current speed, dir, wind speed, dir, wind force, force dir (SI, rad)
+    info (BV) / hit (BV,) latched `CollisionInfo` and "a contact since the last clear"
+    budget, last_xy       broad-phase memory (distance a hull may move before it can touch land)
+    npc[b]                model-driven traffic states
+
+`WorldCore.step(n)` advances every world n physics steps (RK4 at physics_dt): it integrates the
+vessels, moves the traffic, tests contacts after every physics step and applies the response
+("stop": the vessel is put back to its pose before the step with zero velocity; "none": only
+recorded). Contacts, in this order per vessel: static objects whose z-range overlaps the hull's
+(-air_draft, draft) (clearing a bridge is no contact), traffic, other vessels, and grounding where
+the depth under the hull is below the draft.
+
+Speed: worlds whose physics does not depend on time or position (paper mode, constant depth) are
+integrated over up to `MAX_CHUNK_S` in one compiled call; a conservative screen (static clearance
+budget, traffic and vessel reach) then finds the worlds that might have touched something, and only
+those are re-integrated step by step with the exact per-step test. The result is bit for bit the
+same as stepping one physics step at a time.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+from asvsim.dynamics import Disturbances, PhysicsMode, VesselDynamics
+from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
+from asvsim.sim.types import CollisionInfo
+from asvsim.world.collision import Contact, StaticCollider, footprint_contact, grounding_contact
+from asvsim.world.scene import Bathymetry, Scene, SemanticClass, hull_footprint
+from asvsim.world.traffic import TrafficObject
+
+#: longest stretch integrated in one call before the contact screen, s.
+MAX_CHUNK_S = 0.25
+_MARGIN_M = 1.0  # extra reach of the screen (path curvature within a chunk)
+DIST_FIELDS = ("current_speed_mps", "current_dir_rad", "wind_speed_mps", "wind_dir_rad", "wind_force_n",
+               "wind_force_dir_rad")  # fmt: skip
+
+
+@dataclass(frozen=True, eq=False)
+class WorldStatic:
+    """One world's static part: scene, collider and (if constant) depth, m."""
+
+    scene: Scene
+    collider: StaticCollider
+    const_depth: float | None
+
+    @classmethod
+    def of(cls, scene: Scene) -> WorldStatic:
+        """The static part of a scene (builds its collider)."""
+        depth = None if isinstance(scene.depth, Bathymetry) else float(scene.depth)
+        return cls(scene, StaticCollider(scene), depth)
+
+
+@dataclass(frozen=True, eq=False)
+class VesselSlot:
+    """A vessel of a world: its name, dynamics (parameters and mode) and hull sizes (m)."""
+
+    name: str
+    dyn: VesselDynamics
+    air_draft_m: float
+    length_m: float = field(init=False)
+    beam_m: float = field(init=False)
+    draft_m: float = field(init=False)
+    radius_m: float = field(init=False)
+
+    def __post_init__(self) -> None:
+        p = self.dyn.params
+        object.__setattr__(self, "length_m", float(p.length_m))
+        object.__setattr__(self, "beam_m", float(p.beam_m))
+        object.__setattr__(self, "draft_m", float(p.draft_m))
+        object.__setattr__(self, "radius_m", 0.5 * math.hypot(p.length_m, p.beam_m))
+
+    def hull(self, eta: np.ndarray) -> np.ndarray:
+        """Hull footprint (P, 2) at pose eta, world NED."""
+        return hull_footprint(self.length_m, self.beam_m, eta)
+
+
+class _Group:
+    """Slots that share one VesselDynamics: integrated in one call."""
+
+    def __init__(self, dyn: VesselDynamics, rows: np.ndarray) -> None:
+        self.dyn = dyn
+        self.rows = rows
+        self.S = dyn.state_size
+        self.K = dyn.n_thrusters
+        contiguous = len(rows) > 0 and bool(np.all(np.diff(rows) == 1))
+        self.index: slice | np.ndarray = slice(int(rows[0]), int(rows[-1]) + 1) if contiguous else rows
+        self.env: tuple[int, Disturbances] | None = None
+
+
+class WorldCore:
+    """B worlds of V vessels each (see the module docstring).
+
+    Args:
+        n_worlds: B. vessel_names: the V vessel names (the same in every world).
+        physics_dt: physics step, s. mode: physics mode of every vessel.
+        collision_response: "stop" or "none".
+    """
+
+    def __init__(
+        self,
+        n_worlds: int,
+        vessel_names: Sequence[str],
+        *,
+        physics_dt: float,
+        mode: PhysicsMode = "paper",
+        collision_response: str = "stop",
+    ) -> None:
+        self.n_worlds = int(n_worlds)
+        self.vessel_names = tuple(vessel_names)
+        self.n_vessels = len(self.vessel_names)
+        self.physics_dt = float(physics_dt)
+        self.mode: PhysicsMode = mode
+        self.collision_response = collision_response
+        B, V = self.n_worlds, self.n_vessels
+        n = B * V
+        # model
+        self.worlds: list[WorldStatic | None] = [None] * B
+        self.vessels: list[list[VesselSlot | None]] = [[None] * V for _ in range(B)]
+        self.traffic: list[tuple[TrafficObject, ...]] = [()] * B
+        self.npc_dist: list[tuple[float, ...]] = [(0.0,) * 6] * B
+        self._groups: list[_Group] | None = None
+        self._npc_dyn: dict[str, VesselDynamics] = {}
+        self._tr: dict[str, np.ndarray] = {}
+        self._tr_dirty = True
+        self._clear_geom: list[shapely.Geometry | None] = [None] * n
+        self._chunkable = np.zeros(B, bool)
+        # state
+        self.x = np.zeros((n, 6))
+        self.thrust = np.zeros((n, 0))
+        self.angle = np.zeros((n, 0))
+        self.steps = np.zeros(B, np.int64)
+        self.dist = np.zeros((n, 6))
+        self._dist_version = 0
+        self.info: list[CollisionInfo] = [CollisionInfo() for _ in range(n)]
+        self.hit = np.zeros(n, bool)
+        self.budget = np.zeros(n)
+        self.last_xy = np.zeros((n, 2))
+        self.npc: list[dict[str, list]] = [{} for _ in range(B)]
+        self._radius = np.zeros(n)
+        self._slot_depth = np.full(n, np.nan)  # constant depth of each slot's world (nan: bathymetry)
+
+    # ------------------------------------------------------------------ model
+    def slot(self, b: int, v: int) -> int:
+        """Flat index of vessel v of world b."""
+        return b * self.n_vessels + v
+
+    def set_world(self, b: int, world: WorldStatic) -> None:
+        """Put world b in a (new) static world; the caller resets it afterwards."""
+        self.worlds[b] = world
+        self._model_changed(b)
+
+    def set_vessel(self, b: int, v: int, vessel: VesselSlot) -> None:
+        """Give vessel v of world b a (new) model; its state is reset by `reset_world`."""
+        if self.vessels[b][v] is not vessel:
+            old = self.vessels[b][v]
+            self.vessels[b][v] = vessel
+            if old is None or old.dyn is not vessel.dyn:
+                self._groups = None
+            s = self.slot(b, v)
+            self._radius[s] = vessel.radius_m
+            S, K = vessel.dyn.state_size, vessel.dyn.n_thrusters
+            if S > self.x.shape[1]:
+                self.x = np.hstack([self.x, np.zeros((len(self.x), S - self.x.shape[1]))])
+            if K > self.thrust.shape[1]:
+                pad = np.zeros((len(self.x), K - self.thrust.shape[1]))
+                self.thrust = np.hstack([self.thrust, pad])
+                self.angle = np.hstack([self.angle, pad + 0.5])
+        self._model_changed(b)
+
+    def _model_changed(self, b: int) -> None:
+        w = self.worlds[b]
+        slots = self.vessels[b]
+        for v, vs in enumerate(slots):
+            s = self.slot(b, v)
+            self._slot_depth[s] = np.nan if w is None or w.const_depth is None else w.const_depth
+            if w is not None and vs is not None:
+                self._clear_geom[s] = w.collider.clearance_geometry(vs.air_draft_m, vs.draft_m)
+        self._chunkable[b] = (
+            w is not None and w.const_depth is not None and self.mode == "paper" and not self.npc[b]
+            and all(vs is not None and w.const_depth >= vs.draft_m for vs in slots)
+        )  # fmt: skip
+        for g in self._groups or ():
+            g.env = None
+
+    def groups(self) -> list[_Group]:
+        """The slot groups (one per VesselDynamics), rebuilt after a vessel model changed."""
+        if self._groups is None:
+            by: dict[int, tuple[VesselDynamics, list[int]]] = {}
+            for b in range(self.n_worlds):
+                for v in range(self.n_vessels):
+                    vs = self.vessels[b][v]
+                    if vs is None:
+                        continue
+                    by.setdefault(id(vs.dyn), (vs.dyn, []))[1].append(self.slot(b, v))
+            self._groups = [_Group(dyn, np.array(rows, np.int64)) for dyn, rows in by.values()]
+        return self._groups
+
+    def vessel(self, s: int) -> VesselSlot:
+        """The model of flat slot s."""
+        vs = self.vessels[s // self.n_vessels][s % self.n_vessels]
+        assert vs is not None
+        return vs
+
+    # ------------------------------------------------------------------ traffic
+    def set_traffic(self, b: int, objects: Sequence[TrafficObject]) -> None:
+        """World b's traffic plan; model-driven objects keep their state if already present."""
+        objs = tuple(objects)
+        for o in objs:
+            if o.motion == "model":
+                self.npc_dynamics(o.model_type)  # raises for an unknown type before any change
+        self.traffic[b] = objs
+        self._build_npcs(b)
+        self._tr_dirty = True
+        self._model_changed(b)
+
+    def npc_dynamics(self, vtype: str) -> VesselDynamics:
+        """The (shared) dynamics of a model-driven traffic type."""
+        from asvsim.vessels import get_vessel
+
+        dyn = self._npc_dyn.get(vtype)
+        if dyn is None:
+            try:
+                params = get_vessel(vtype)
+            except ValueError as exc:  # get_vessel names the known types
+                raise ValueError(f"traffic model_type: {exc}") from None
+            dyn = self._npc_dyn[vtype] = VesselDynamics(params, mode=self.mode)
+        return dyn
+
+    def _build_npcs(self, b: int) -> None:
+        old = {name: (g[0], row) for g in self.npc[b].values() for row, name in enumerate(g[3])}
+        groups: dict[str, list] = {}
+        for o in self.traffic[b]:
+            if o.motion != "model":
+                continue
+            dyn = self.npc_dynamics(o.model_type)
+            if o.name in old and old[o.name][0].shape[1] == dyn.state_size:
+                x = old[o.name][0][old[o.name][1]].copy()
+            else:
+                x = dyn.initial_state(1, eta_n=o.eta0_n, nu_b=[o.speed_mps, 0.0, 0.0])[0]
+            groups.setdefault(o.model_type, []).append((o.name, x, o.model_thrust))
+        npcs: dict[str, list] = {}
+        for vtype, items in groups.items():
+            K = self.npc_dynamics(vtype).n_thrusters
+            x = np.array([it[1] for it in items])
+            thrust = np.array([[it[2]] * K for it in items], dtype=float)
+            npcs[vtype] = [x, thrust, np.full_like(thrust, 0.5), [it[0] for it in items]]
+        self.npc[b] = npcs
+
+    def _traffic_arrays(self) -> dict[str, np.ndarray]:
+        if self._tr_dirty:
+            B = self.n_worlds
+            T = max((len(t) for t in self.traffic), default=0)
+            eta0 = np.zeros((B, T, 3))
+            speed = np.zeros((B, T))
+            t0 = np.zeros((B, T))
+            radius = np.zeros((B, T))
+            valid = np.zeros((B, T), bool)
+            special: list[tuple[int, int]] = []
+            for b, objs in enumerate(self.traffic):
+                for k, o in enumerate(objs):
+                    eta0[b, k] = o.eta0_n
+                    moving = o.motion == "straight" and o.speed_mps != 0.0
+                    speed[b, k] = o.speed_mps if moving else 0.0
+                    t0[b, k] = o.t0_s
+                    radius[b, k] = 0.5 * math.hypot(o.length_m, o.beam_m)
+                    valid[b, k] = True
+                    if o.motion in ("waypoints", "model"):
+                        special.append((b, k))
+                        speed[b, k] = o.speed_mps if o.motion == "waypoints" else 0.0
+            self._tr = {"eta0": eta0, "speed": speed, "t0": t0, "radius": radius, "valid": valid,
+                        "special": np.array(special, np.int64).reshape(-1, 2)}  # fmt: skip
+            self._tr_dirty = False
+        return self._tr
+
+    def traffic_pose(self, b: int, o: TrafficObject, t: float) -> np.ndarray:
+        """Pose (3,) of one traffic object of world b at time t (model-driven: its integrated state)."""
+        if o.motion == "model":
+            for x, _th, _an, names in self.npc[b].values():
+                if o.name in names:
+                    return x[names.index(o.name), 0:3].copy()
+        return o.pose_at(t)
+
+    def traffic_poses(self, worlds: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """(n, T, 3) traffic poses of `worlds` at their times t (n,), s (padding: zeros)."""
+        tr = self._traffic_arrays()
+        e0 = tr["eta0"][worlds]
+        speed = tr["speed"][worlds]
+        d = speed * (np.asarray(t, float)[:, None] - tr["t0"][worlds])
+        out = e0.copy()
+        moving = speed != 0.0
+        out[..., 0] = np.where(moving, e0[..., 0] + d * np.cos(e0[..., 2]), e0[..., 0])
+        out[..., 1] = np.where(moving, e0[..., 1] + d * np.sin(e0[..., 2]), e0[..., 1])
+        if len(tr["special"]):
+            pos = {int(b): i for i, b in enumerate(worlds)}
+            for b, k in tr["special"]:
+                i = pos.get(int(b))
+                if i is not None:
+                    out[i, k] = self.traffic_pose(int(b), self.traffic[b][k], float(t[i]))
+        return out
+
+    def dynamic_ids(self, b: int) -> dict[str, int]:
+        """Instance ids of world b's vessels then traffic (continuing after the scene's)."""
+        w = self.worlds[b]
+        assert w is not None
+        start = w.scene.next_instance_id
+        names = list(self.vessel_names) + [o.name for o in self.traffic[b]]
+        return {nm: start + k for k, nm in enumerate(names)}
+
+    # ------------------------------------------------------------------ state
+    def reset_world(self, b: int, eta0_n: np.ndarray) -> None:
+        """World b back to t = 0: vessels at `eta0_n` (V, 3) at rest, neutral commands, clear latches."""
+        self.steps[b] = 0
+        for v in range(self.n_vessels):
+            s = self.slot(b, v)
+            dyn = self.vessel(s).dyn
+            S, K = dyn.state_size, dyn.n_thrusters
+            self.x[s] = 0.0
+            self.x[s, :S] = dyn.initial_state(1, eta_n=np.asarray(eta0_n[v], float)[None])[0]
+            self.thrust[s] = 0.0
+            self.thrust[s, :K] = self.x[s, 6 : 6 + K]
+            self.angle[s] = 0.5
+            self.info[s] = CollisionInfo()
+            self.hit[s] = False
+            self.budget[s] = 0.0
+            self.last_xy[s] = 0.0
+
+    def set_disturbances(self, s: int, values: Sequence[float]) -> None:
+        """Disturbances of slot s (`DIST_FIELDS` order)."""
+        self.dist[s] = values
+        self._dist_version += 1
+
+    def forget_broad_phase(self, slots: np.ndarray | slice | None = None) -> None:
+        """Clear the static-clearance budgets (after teleports, resets, restores, new scenes)."""
+        idx = slice(None) if slots is None else slots
+        self.budget[idx] = 0.0
+        self.last_xy[idx] = 0.0
+
+    def time_s(self, b: int) -> float:
+        """Simulation time of world b, s."""
+        return int(self.steps[b]) * self.physics_dt
+
+    def get_state(self) -> dict:
+        """A copy of the whole state (for snapshots)."""
+        return {
+            "x": self.x.copy(), "thrust": self.thrust.copy(), "angle": self.angle.copy(),
+            "steps": self.steps.copy(), "dist": self.dist.copy(), "info": list(self.info), "hit": self.hit.copy(),
+            "traffic": list(self.traffic),
+            "npc": [{k: [g[0].copy(), g[1].copy(), g[2].copy(), list(g[3])] for k, g in w.items()} for w in self.npc],
+        }  # fmt: skip
+
+    def set_state(self, state: dict) -> None:
+        """Return to a `get_state` copy (model unchanged, broad phase forgotten)."""
+        if state["x"].shape != self.x.shape:
+            raise ValueError("restore: snapshot is from a simulator with other vessels")
+        self.x[:] = state["x"]
+        self.thrust[:] = state["thrust"]
+        self.angle[:] = state["angle"]
+        self.steps[:] = state["steps"]
+        self.dist[:] = state["dist"]
+        self._dist_version += 1
+        self.info = list(state["info"])
+        self.hit[:] = state["hit"]
+        for b, objs in enumerate(state["traffic"]):
+            self.traffic[b] = objs
+            self.npc[b] = {}
+            self._build_npcs(b)
+            for vt, (x, th, an, _names) in state["npc"][b].items():
+                g = self.npc[b][vt]
+                g[0], g[1], g[2] = x.copy(), th.copy(), an.copy()
+            self._model_changed(b)
+        self._tr_dirty = True
+        self.forget_broad_phase()
+
+    # ------------------------------------------------------------------ disturbances
+    def _depth(self, rows: np.ndarray | slice, draft: float) -> np.ndarray:
+        out = self._slot_depth[rows].copy()
+        bad = np.isnan(out)
+        if bad.any():
+            r = np.arange(len(self._slot_depth))[rows]
+            for j in np.flatnonzero(bad):
+                w = self.worlds[int(r[j]) // self.n_vessels]
+                out[j] = w.scene.depth_at(self.x[r[j] : r[j] + 1, 0:2])[0]  # type: ignore[union-attr]
+        return np.maximum(out, draft / MAX_DRAFT_DEPTH_RATIO)
+
+    def _env(self, g: _Group, rows: np.ndarray | None = None) -> Disturbances:
+        """Disturbances of a group's rows (all of them: cached while nothing changes)."""
+        full = rows is None
+        r = g.index if rows is None else rows
+        if full and g.env is not None and g.env[0] == self._dist_version:
+            return g.env[1]
+        d = self.dist[r]
+        depth = self._depth(r, g.dyn.params.draft_m)
+        env = Disturbances(
+            current_speed=d[:, 0], current_dir=d[:, 1], wind_speed=d[:, 2], wind_dir=d[:, 3],
+            wind_force=d[:, 4], wind_force_dir=d[:, 5], depth=depth,
+        )  # fmt: skip
+        if full and not np.isnan(self._slot_depth[r]).any():
+            g.env = (self._dist_version, env)
+        return env
+
+    def nu_dot(self, slots: np.ndarray) -> np.ndarray:
+        """Body-frame accelerations (n, 3) of `slots` at their current state and commands."""
+        out = np.zeros((len(slots), 3))
+        where = {int(s): j for j, s in enumerate(slots)}
+        for g in self.groups():
+            sel = [s for s in g.rows if int(s) in where]
+            if not sel:
+                continue
+            r = np.array(sel, np.int64)
+            env = self._env(g) if len(r) == len(g.rows) else self._env(g, r)
+            t = self.time_s(int(r[0]) // self.n_vessels)
+            nd = g.dyn.nu_dot(self.x[r, : g.S], self.thrust[r, : g.K], self.angle[r, : g.K], env, t)
+            out[[where[int(s)] for s in r]] = nd
+        return out
+
+    # ------------------------------------------------------------------ stepping
+    def _integrate(self, worlds: np.ndarray | None, nsteps: int) -> None:
+        """Advance the vessels (and model traffic) of `worlds` (None = all) by nsteps."""
+        V = self.n_vessels
+        dt = self.physics_dt
+        for g in self.groups():
+            if worlds is None:
+                idx, env = g.index, self._env(g)
+                t = self.time_s(int(g.rows[0]) // V)
+                if self.mode == "asvsim" and self.n_worlds > 1:
+                    self._integrate_by_clock(g, g.rows, nsteps)
+                    continue
+            else:
+                sel = np.isin(g.rows // V, worlds)
+                if not sel.any():
+                    continue
+                if sel.all():
+                    idx, env = g.index, self._env(g)
+                else:
+                    idx = g.rows[sel]
+                    env = self._env(g, idx)
+                if self.mode == "asvsim" and self.n_worlds > 1:
+                    self._integrate_by_clock(g, g.rows[sel], nsteps)
+                    continue
+                t = self.time_s(int(g.rows[sel][0]) // V)
+            S, K = g.S, g.K
+            self.x[idx, :S] = g.dyn.step(self.x[idx, :S], self.thrust[idx, :K], self.angle[idx, :K], env, dt, t,
+                                         nsteps=nsteps, validate=False)  # fmt: skip
+        for b in range(self.n_worlds) if worlds is None else worlds:
+            if not self.npc[b]:
+                continue
+            t = self.time_s(int(b))
+            for vtype, g in self.npc[b].items():
+                dyn = self._npc_dyn[vtype]
+                g[0] = dyn.step(g[0], g[1], g[2], self._npc_env(int(b), dyn, g[0]), dt, t, nsteps=nsteps)
+
+    def _integrate_by_clock(self, g: _Group, rows: np.ndarray, nsteps: int) -> None:
+        """asvsim mode reads the time (gusts): rows of worlds at different clocks step apart."""
+        V = self.n_vessels
+        clocks = self.steps[rows // V]
+        for k in np.unique(clocks):
+            r = rows[clocks == k]
+            S, K = g.S, g.K
+            self.x[r, :S] = g.dyn.step(self.x[r, :S], self.thrust[r, :K], self.angle[r, :K], self._env(g, r),
+                                       self.physics_dt, int(k) * self.physics_dt, nsteps=nsteps, validate=False)
+
+    def _npc_env(self, b: int, dyn: VesselDynamics, x: np.ndarray) -> Disturbances:
+        d = self.npc_dist[b]
+        w = self.worlds[b]
+        assert w is not None
+        depth = np.maximum(w.scene.depth_at(x[:, 0:2]), dyn.params.draft_m / MAX_DRAFT_DEPTH_RATIO)
+        return Disturbances(
+            current_speed=d[0], current_dir=d[1], wind_speed=d[2], wind_dir=d[3], wind_force=d[4],
+            wind_force_dir=d[5], depth=depth,
+        )  # fmt: skip
+
+    def step(self, nsteps: int = 1) -> None:
+        """Advance every world `nsteps` physics steps (contacts tested after each one)."""
+        chunk = max(1, int(MAX_CHUNK_S / self.physics_dt + 1e-9))
+        left = int(nsteps)
+        while left > 0:
+            k = min(chunk, left)
+            if k == 1 or not self._chunkable.any():
+                for _ in range(k):
+                    self._single_step(None)
+            else:
+                self._chunk_step(k)
+            left -= k
+
+    def _single_step(self, worlds: np.ndarray | None) -> None:
+        before = self.x.copy()
+        self._integrate(worlds, 1)
+        ws = range(self.n_worlds) if worlds is None else worlds
+        for b in ws:
+            self.steps[b] += 1
+        for b in ws:
+            self._detect(int(b), before)
+
+    def _chunk_step(self, k: int) -> None:
+        V = self.n_vessels
+        chunk_w = np.flatnonzero(self._chunkable)
+        slow_w = np.flatnonzero(~self._chunkable)
+        x0 = self.x.copy()
+        steps0 = self.steps.copy()
+        budget0, last0 = self.budget.copy(), self.last_xy.copy()
+        self._integrate(None if len(slow_w) == 0 else chunk_w, k)
+        self.steps[chunk_w] += k
+        near_w = self._screen(chunk_w, x0, steps0, k)
+        redo = np.union1d(near_w, slow_w).astype(np.int64)
+        if len(near_w):
+            rows = (near_w[:, None] * V + np.arange(V)[None, :]).ravel()
+            self.x[rows] = x0[rows]
+            self.budget[rows] = budget0[rows]
+            self.last_xy[rows] = last0[rows]
+            self.steps[near_w] = steps0[near_w]
+        if len(redo):
+            for _ in range(k):
+                self._single_step(redo)
+
+    def _screen(self, worlds: np.ndarray, x0: np.ndarray, steps0: np.ndarray, k: int) -> np.ndarray:
+        """Worlds of `worlds` that might have touched something during the last k steps."""
+        V = self.n_vessels
+        rows = (worlds[:, None] * V + np.arange(V)[None, :]).ravel()
+        p0, p1 = x0[rows, 0:2], self.x[rows, 0:2]
+        travel = np.hypot(p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1])
+        radius = self._radius[rows]
+        near = np.zeros(len(rows), bool)
+        # static world: the clearance budget, else the distance from the start point
+        moved = np.hypot(p1[:, 0] - self.last_xy[rows, 0], p1[:, 1] - self.last_xy[rows, 1])
+        ok = self.budget[rows] - moved - _MARGIN_M > 0.0
+        need = np.flatnonzero(~ok)
+        if len(need):
+            geoms = [self._clear_geom[int(s)] for s in rows[need]]
+            have = np.array([g is not None for g in geoms])
+            clear = np.full(len(need), math.inf)
+            if have.any():
+                gi = np.array([g for g in geoms if g is not None], dtype=object)
+                clear[have] = shapely.distance(gi, shapely.points(p0[need[have]]))
+            clear = clear - radius[need]
+            fine = clear - travel[need] - _MARGIN_M > 0.05
+            self.budget[rows[need[fine]]] = np.minimum(clear[fine], 1e300) - travel[need[fine]]
+            near[need[~fine]] = True
+        okr = rows[ok]
+        self.budget[okr] -= moved[ok]
+        self.last_xy[rows] = p1
+        # traffic
+        tr = self._traffic_arrays()
+        if tr["valid"].shape[1]:
+            w_rows = rows // V
+            sweep = tr["speed"][w_rows] * (k * self.physics_dt)
+            reach = radius[:, None] + tr["radius"][w_rows] + travel[:, None] + sweep + _MARGIN_M
+            for pos, st in ((p0, steps0[worlds]), (p1, self.steps[worlds])):
+                tp = self.traffic_poses(worlds, st * self.physics_dt)
+                tp = np.repeat(tp, V, axis=0)
+                dist = np.hypot(tp[..., 0] - pos[:, None, 0], tp[..., 1] - pos[:, None, 1])
+                near |= np.any((dist < reach) & tr["valid"][w_rows], axis=1)
+        # other vessels of the same world
+        if V > 1:
+            n = len(worlds)
+            q0, q1 = p0.reshape(n, V, 2), p1.reshape(n, V, 2)
+            r = radius.reshape(n, V)
+            tv = travel.reshape(n, V)
+            reach = r[:, :, None] + r[:, None, :] + tv[:, :, None] + tv[:, None, :] + _MARGIN_M
+            off = ~np.eye(V, dtype=bool)[None]
+            for q in (q0, q1):
+                d = np.hypot(q[:, :, None, 0] - q[:, None, :, 0], q[:, :, None, 1] - q[:, None, :, 1])
+                near |= np.any((d < reach) & off, axis=2).ravel()
+        return worlds[np.any(near.reshape(len(worlds), V), axis=1)]
+
+    # ------------------------------------------------------------------ contacts
+    def _detect(self, b: int, before: np.ndarray) -> None:
+        """The per-step contact test of world b (after a step from `before`), with the response."""
+        V = self.n_vessels
+        w = self.worlds[b]
+        assert w is not None
+        t = self.time_s(b)
+        base = b * V
+        slots = [self.vessel(base + v) for v in range(V)]
+        poses = [self.x[base + v, 0:3] for v in range(V)]  # views: a response is seen by later vessels
+        hulls: dict[int, np.ndarray] = {}
+
+        def hull(v: int) -> np.ndarray:
+            if v not in hulls:
+                hulls[v] = slots[v].hull(poses[v])
+            return hulls[v]
+
+        traffic_now = [(o, self.traffic_pose(b, o, t)) for o in self.traffic[b]]
+        ids: dict[str, int] | None = None
+        deep = w.const_depth is not None
+        for v in range(V):
+            s = base + v
+            vs = slots[v]
+            contact: Contact | None = None
+            # Static world, broad phase: a vessel whose centre was `budget` metres further from
+            # every obstacle than its hull radius cannot touch one before moving that far.
+            pos = poses[v][:2]
+            last = self.last_xy[s]
+            moved = math.hypot(pos[0] - last[0], pos[1] - last[1])
+            last[0], last[1] = float(pos[0]), float(pos[1])
+            self.budget[s] -= moved
+            if self.budget[s] <= 0.0:
+                clear = w.collider.clearance(pos, vs.air_draft_m, vs.draft_m) - vs.radius_m
+                if clear > 0.05:
+                    self.budget[s] = clear
+                else:
+                    self.budget[s] = 0.0
+                    contact = w.collider.check(hull(v), vs.air_draft_m, vs.draft_m)
+            hull_poly = None
+            for o, eta_o in traffic_now:
+                if contact is not None:
+                    break
+                r_o = 0.5 * math.hypot(o.length_m, o.beam_m)
+                if math.hypot(eta_o[0] - pos[0], eta_o[1] - pos[1]) > vs.radius_m + r_o:
+                    continue
+                ids = ids or self.dynamic_ids(b)
+                hull_poly = hull_poly or Polygon(hull(v))
+                other = Polygon(o.footprint_at_pose(eta_o))
+                contact = footprint_contact(hull(v), other, o.name, ids[o.name], o.semantic, hull_poly)
+            for m in range(V):
+                if contact is not None:
+                    break
+                if m == v or math.hypot(*(poses[m][:2] - pos)) > vs.radius_m + slots[m].radius_m:
+                    continue
+                ids = ids or self.dynamic_ids(b)
+                hull_poly = hull_poly or Polygon(hull(v))
+                name = self.vessel_names[m]
+                contact = footprint_contact(hull(v), Polygon(hull(m)), name, ids[name], SemanticClass.VESSEL,
+                                            hull_poly)  # fmt: skip
+            if contact is None and not (deep and float(w.const_depth) >= vs.draft_m):  # type: ignore[arg-type]
+                contact = grounding_contact(w.scene, hull(v), pos, vs.draft_m)
+            if contact is None:
+                continue
+            prev = self.info[s]
+            self.info[s] = CollisionInfo(
+                True, contact.object_name, contact.object_id, contact.semantic, contact.position_n,
+                contact.normal_n, contact.penetration_m, t, prev.collision_count + 1,
+            )  # fmt: skip
+            self.hit[s] = True
+            if self.collision_response == "stop":
+                self.x[s, 0:3] = before[s, 0:3]
+                self.x[s, 3:6] = 0.0
+                self.budget[s] = 0.0
