@@ -5,18 +5,12 @@ vectorization_mode="vector_entry_point")`), same-step autoreset: when an episode
 returns the first observation of the next one, and `info["final_obs"]` / `info["final_info"]`
 (with `info["_final_obs"]` masks) hold the last observation and info of the finished one.
 
-It reproduces `PortNavigationEnv` without the per-vessel `Simulator`:
-
-* physics: the vessels of all environments are one `VesselDynamics` batch (grouped by vessel
-  variant under domain randomisation), integrated over the control period in one call;
-* collisions: environments whose hull or a traffic object comes within reach during the step are
-  re-integrated step by step from the same state and checked with the same world-layer tests the
-  `Simulator` uses (`StaticCollider`, `footprint_contact`, `grounding_contact`), with its "stop"
-  response; the others cannot have touched anything;
-* traffic: `asvsim.world.traffic.spawn_traffic` with the same Generator seeds, poses as
-  `TrafficObject.pose_at` (straight runs) evaluated for the whole batch;
-* LiDAR: `asvsim.envs.prism_lidar.PrismLidar`, the 2.5-D reduction of the Embree LiDAR;
-* observation and reward: the shared functions of `asvsim.envs.observation` / `.reward`.
+It runs the same world core as `PortNavigationEnv` (`asvsim.sim.core.WorldCore`, there with one
+world inside `Simulator`, here with N): the core integrates the vessels (grouped by vessel variant
+under domain randomisation), moves the traffic, tests contacts and applies the "stop" response.
+This module only adds the episode plans (`asvsim.envs.episode`), the 2.5-D prism LiDAR
+(`asvsim.sensors.lidar_prism`, the planar reduction of the Embree LiDAR the single env uses) and
+the shared observation and reward functions (`asvsim.envs.observation` / `.reward`).
 
 Sub-environment i is seeded with `seed + i` (as Gymnasium's SyncVectorEnv), so for the same seeds
 it runs the same episodes as N `PortNavigationEnv`s; `tests/envs` checks that they agree.
@@ -24,21 +18,17 @@ it runs the same episodes as N `PortNavigationEnv`s; `tests/envs` checks that th
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
-import shapely
 from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
-from shapely.geometry import Polygon
 
-from asvsim.dynamics import Disturbances, VesselDynamics
-from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
+from asvsim.dynamics import VesselDynamics
 from asvsim.envs.config import PortNavConfig, config_for
 from asvsim.envs.episode import (
     EpisodePlan,
@@ -51,33 +41,30 @@ from asvsim.envs.episode import (
     vessel_type,
 )
 from asvsim.envs.observation import pool_sectors, port_observation, waypoint_triplet
-from asvsim.envs.port_navigation import lidar_cfg, spaces_for
-from asvsim.envs.prism_lidar import PrismLidar
+from asvsim.envs.port_navigation import EGO, lidar_cfg, spaces_for
 from asvsim.envs.reward import TERM_NAMES, advance_waypoints, reward_terms, total
 from asvsim.sensors.lidar_pattern import ray_angles_rad
+from asvsim.sensors.lidar_prism import PrismLidar
+from asvsim.sim.core import VesselSlot, WorldCore, WorldStatic
 from asvsim.vessels import get_vessel
-from asvsim.world.collision import StaticCollider, footprint_contact, grounding_contact
 from asvsim.world.scene import SemanticClass, hull_footprint
-from asvsim.world.traffic import TrafficObject, spawn_traffic
+from asvsim.world.traffic import spawn_traffic
 
 _PAD = 12  # traffic outline points (buoys: 12-gon; hulls padded with their last point)
-_MARGIN_M = 1.0  # extra reach for the "might have touched" test
 
 
-@dataclass
+@dataclass(eq=False)
 class _StaticWorld:
     """Per-port geometry the batch needs (built once per world seed)."""
 
     world: WorldPlan
-    collider: StaticCollider
-    boundary: Any  # shapely LineString of the water outline (distance queries)
+    core: WorldStatic
     p_in: np.ndarray  # water-outline edges (enter the quay), (E1, 2)
     q_in: np.ndarray
     p_out: np.ndarray  # quay outer edges (leave it), (E2, 2)
     q_out: np.ndarray
     z_top: float
     z_bottom: float
-    depth: float
 
 
 def _ring_edges(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -90,10 +77,8 @@ def _static_world(world: WorldPlan) -> _StaticWorld:
     quay = next(o for o in scene.objects if o.semantic == SemanticClass.QUAY_WALL)
     p_in, q_in = _ring_edges(quay.holes_n[0])
     p_out, q_out = _ring_edges(quay.footprint_n)
-    return _StaticWorld(
-        world, StaticCollider(scene), shapely.LinearRing(quay.holes_n[0]), p_in, q_in, p_out, q_out,
-        float(quay.z_top), float(quay.z_bottom), float(scene.depth),
-    )  # fmt: skip
+    return _StaticWorld(world, WorldStatic.of(scene), p_in, q_in, p_out, q_out, float(quay.z_top),
+                        float(quay.z_bottom))  # fmt: skip
 
 
 class PortNavigationVectorEnv(VectorEnv):
@@ -135,30 +120,22 @@ class PortNavigationVectorEnv(VectorEnv):
         az, el = ray_angles_rad(lc)
         self._ray_azimuth = az
         self._scan_azimuth = az[:: lc.channels]  # one per measurement (scan order is azimuth-major)
-        self._lidar = PrismLidar(lc.measurements_per_cycle, np.unique(el)[::-1], lc.range_m)
-        if not np.allclose(np.unique(el)[::-1], el[: lc.channels]):
-            raise ValueError("lidar: channel order must run from the top channel down")
+        self._lidar = PrismLidar.from_cfg(lc)
         self._z0 = float(cfg.lidar.mount_z_m)
         self._n_traffic = cfg.world.static_obstacles + cfg.world.dynamic_obstacles
         self._worlds: dict[tuple[int, int], _StaticWorld] = {}
-        self._dyn: dict[str, VesselDynamics] = {}
+        self._slots: dict[str, VesselSlot] = {}
         self._rngs = [seeding.np_random(None)[0] for _ in range(num_envs)]
         self._plans: list[EpisodePlan | None] = [None] * num_envs
         self._episode = np.zeros(num_envs, np.int64)
         self._static: list[_StaticWorld | None] = [None] * num_envs
-        self._vtype: list[str] = [cfg.vessel] * num_envs
-        self._traffic: list[tuple[TrafficObject, ...]] = [()] * num_envs
         base = get_vessel(vessel_type(cfg))
         self._K = base.n_thrusters
-        self._L, self._B, self._T = base.length_m, base.beam_m, base.draft_m
+        self._L, self._B = base.length_m, base.beam_m
         self._air = max(1.5, 0.2 * base.length_m)
-        self._r_hull = 0.5 * math.hypot(self._L, self._B)
+        self._core = WorldCore(num_envs, [EGO], physics_dt=cfg.physics_dt_s, mode=cfg.mode, collision_response="stop")
         A = self.single_action_space.shape[0]
         n = num_envs
-        self._x = np.zeros((n, 6 + 2 * self._K))
-        self._thrust = np.zeros((n, self._K))
-        self._angle = np.full((n, self._K), 0.5)
-        self._phys = np.zeros(n, np.int64)
         self._steps = np.zeros(n, np.int64)
         self._index = np.zeros(n, np.int64)
         self._d_prev = np.zeros(n)
@@ -167,14 +144,11 @@ class PortNavigationVectorEnv(VectorEnv):
         self._wps = np.zeros((n, self._wmax, 2))
         self._counts = np.ones(n, np.int64)
         self._start = np.zeros((n, 2))
-        self._dist = np.zeros((n, 6))  # current speed, dir, wind speed, dir, wind force, force dir
         T = self._n_traffic
         self._tr_outline = np.zeros((n, T, _PAD, 2))
-        self._tr_eta0 = np.zeros((n, T, 3))
-        self._tr_speed = np.zeros((n, T))
         self._tr_ztop = np.zeros((n, T))
         self._tr_zbot = np.zeros((n, T))
-        self._tr_radius = np.zeros((n, T))
+        self._edges: dict[str, np.ndarray] | None = None  # static LiDAR edges of the current worlds
         self._has_reset = False
 
     def _per_env_seeds(self, world_seeds: Any) -> list[tuple[int, ...] | None]:
@@ -188,11 +162,12 @@ class PortNavigationVectorEnv(VectorEnv):
         return [tuple(int(v) for v in s) if s else None for s in seq]
 
     # ------------------------------------------------------------------ episode set-up
-    def _dynamics(self, vtype: str) -> VesselDynamics:
-        dyn = self._dyn.get(vtype)
-        if dyn is None:
-            dyn = self._dyn[vtype] = VesselDynamics(get_vessel(vtype), mode=self.cfg.mode)
-        return dyn
+    def _slot(self, vtype: str) -> VesselSlot:
+        slot = self._slots.get(vtype)
+        if slot is None:
+            dyn = VesselDynamics(get_vessel(vtype), mode=self.cfg.mode)
+            slot = self._slots[vtype] = VesselSlot(EGO, dyn, self._air)
+        return slot
 
     def _reset_env(self, i: int) -> None:
         cfg = self.cfg
@@ -205,38 +180,34 @@ class PortNavigationVectorEnv(VectorEnv):
             if len(self._worlds) > 4 * self.num_envs:
                 self._worlds.clear()
             sw = self._worlds[key] = _static_world(make_world(cfg, plan.world_seed, plan.segments))
+        if self._static[i] is not sw:
+            self._edges = None
         self._static[i] = sw
         world = sw.world
-        self._vtype[i] = vessel_type(cfg, plan)
-        dyn = self._dynamics(self._vtype[i])
-        self._x[i] = dyn.initial_state(1, eta_n=world.start_pose_n[None])[0]
-        self._thrust[i] = dyn.thrust_state(self._x[i : i + 1])[0]
-        self._angle[i] = 0.5
-        self._phys[i] = 0
-        self._steps[i] = 0
+        core = self._core
+        core.set_world(i, sw.core)
+        core.set_vessel(i, 0, self._slot(vessel_type(cfg, plan)))
+        core.reset_world(i, world.start_pose_n[None])
         # Traffic exactly as Simulator.reset(seed=episode_seed) spawns it.
         rng = np.random.default_rng(plan.episode_seed)
-        keep = [hull_footprint(self._L, self._B, self._x[i, 0:3])]
+        keep = [hull_footprint(self._L, self._B, core.x[i, 0:3])]
         objs = tuple(spawn_traffic(world.port.scene, traffic_path(world), traffic_config(cfg), rng, keep))
-        self._traffic[i] = objs
+        core.set_traffic(i, objs)
         for k, o in enumerate(objs):
-            outline = o.footprint_at(0.0) if o.is_buoy else hull_footprint(o.length_m, o.beam_m, np.zeros(3))
+            outline = o.footprint_at(o.t0_s) if o.is_buoy else hull_footprint(o.length_m, o.beam_m, np.zeros(3))
             if o.is_buoy:
                 outline = outline - o.eta0_n[:2]
             pad = np.vstack([outline, np.repeat(outline[-1:], _PAD - len(outline), axis=0)])
             self._tr_outline[i, k] = pad
-            self._tr_eta0[i, k] = o.eta0_n
-            self._tr_speed[i, k] = o.speed_mps if o.motion == "straight" else 0.0
-            if o.motion == "waypoints":
-                raise ValueError("traffic motion 'waypoints' is not supported by the vector env")
             self._tr_ztop[i, k] = -o.height_m
             self._tr_zbot[i, k] = o.draft_m
-            self._tr_radius[i, k] = 0.5 * math.hypot(o.length_m, o.beam_m)
-        self._dist[i] = (
+        dist = (
             (plan.current_speed_mps, plan.current_dir_rad, plan.wind_speed_mps, plan.wind_dir_rad, 0.0, 0.0)
             if cfg.randomization.enabled
-            else 0.0
+            else (0.0,) * 6
         )
+        core.set_disturbances(i, dist)
+        self._steps[i] = 0
         w = len(world.waypoints_n)
         self._counts[i] = w
         self._wps[i] = world.waypoints_n[-1]
@@ -268,133 +239,53 @@ class PortNavigationVectorEnv(VectorEnv):
             mask[i] = True
         return {"world_seed": ws, "_world_seed": mask}
 
-    # ------------------------------------------------------------------ physics
-    def _env_rows(self, rows: np.ndarray) -> Disturbances:
-        d = self._dist[rows]
-        depth = np.array([max(self._static[i].depth, self._T / MAX_DRAFT_DEPTH_RATIO) for i in rows])
-        return Disturbances(
-            current_speed=d[:, 0], current_dir=d[:, 1], wind_speed=d[:, 2], wind_dir=d[:, 3],
-            wind_force=d[:, 4], wind_force_dir=d[:, 5], depth=depth,
-        )  # fmt: skip
-
-    def _groups(self, rows: np.ndarray) -> list[tuple[VesselDynamics, np.ndarray]]:
-        if len(self._dyn) == 1:
-            return [(next(iter(self._dyn.values())), rows)]
-        out: dict[str, list[int]] = {}
-        for i in rows:
-            out.setdefault(self._vtype[i], []).append(int(i))
-        return [(self._dynamics(t), np.array(r)) for t, r in out.items()]
-
-    def _integrate(self, rows: np.ndarray, nsteps: int) -> None:
-        for dyn, r in self._groups(rows):
-            self._x[r] = dyn.step(
-                self._x[r], self._thrust[r], self._angle[r], self._env_rows(r), self.cfg.physics_dt_s,
-                float(self._phys[r[0]] * self.cfg.physics_dt_s), nsteps=nsteps,
-            )  # fmt: skip
-
-    def _traffic_poses(self, rows: np.ndarray, t: np.ndarray) -> np.ndarray:
-        """(n, T, 3) traffic poses of envs `rows` at their times t (n,) (TrafficObject.pose_at)."""
-        e0 = self._tr_eta0[rows]
-        speed = self._tr_speed[rows]
-        d = speed * t[:, None]
-        out = e0.copy()
-        out[..., 0] = e0[..., 0] + d * np.cos(e0[..., 2])
-        out[..., 1] = e0[..., 1] + d * np.sin(e0[..., 2])
-        moving = speed != 0.0
-        return np.where(moving[..., None], out, e0)
-
-    def _contact(self, i: int, t: float) -> bool:
-        """The Simulator's per-step collision test for environment i at time t (s)."""
-        sw = self._static[i]
-        eta = self._x[i, 0:3]
-        fp = hull_footprint(self._L, self._B, eta)
-        if sw.collider.check(fp, self._air, self._T) is not None:
-            return True
-        hull_poly = None
-        for o in self._traffic[i]:
-            eta_o = o.pose_at(t)
-            if math.hypot(*(eta_o[:2] - eta[:2])) > self._r_hull + 0.5 * math.hypot(o.length_m, o.beam_m):
-                continue
-            hull_poly = hull_poly or Polygon(fp)
-            if footprint_contact(fp, Polygon(o.footprint_at(t)), o.name, 0, o.semantic, hull_poly) is not None:
-                return True
-        return grounding_contact(sw.world.port.scene, fp, eta[:2], self._T) is not None
-
-    def _step_physics(self) -> np.ndarray:
-        """Advance every env one control period; returns collided (N,) bool."""
-        cfg = self.cfg
-        n = self.num_envs
-        rows = np.arange(n)
-        sub = cfg.substeps
-        dt = cfg.physics_dt_s
-        x0 = self._x.copy()
-        phys0 = self._phys.copy()
-        self._integrate(rows, sub)
-        # Which environments could have touched something during the step?
-        p0, p1 = x0[:, 0:2], self._x[:, 0:2]
-        travel = np.hypot(*(p1 - p0).T)
-        b = np.array([self._static[i].boundary for i in rows], dtype=object)
-        d0 = shapely.distance(b, shapely.points(p0))
-        d1 = shapely.distance(b, shapely.points(p1))
-        near = np.minimum(d0, d1) < self._r_hull + travel + _MARGIN_M
-        if self._n_traffic:
-            t0 = phys0 * dt
-            reach = self._r_hull + self._tr_radius + travel[:, None] + self._tr_speed * sub * dt + _MARGIN_M
-            for pos, t in ((p0, t0), (p1, t0 + sub * dt)):
-                tp = self._traffic_poses(rows, t)
-                dist = np.hypot(tp[..., 0] - pos[:, None, 0], tp[..., 1] - pos[:, None, 1])
-                near |= np.any(dist < reach, axis=1)
-        collided = np.zeros(n, bool)
-        self._phys += sub
-        for i in np.flatnonzero(near):
-            self._x[i] = x0[i]
-            r = np.array([i])
-            for j in range(sub):
-                self._phys[i] = phys0[i] + j
-                before = self._x[i, 0:3].copy()
-                self._integrate(r, 1)
-                t = (phys0[i] + j + 1) * dt
-                if self._contact(i, t):
-                    collided[i] = True
-                    self._x[i, 0:3] = before
-                    self._x[i, 3:6] = 0.0
-            self._phys[i] = phys0[i] + sub
-        return collided
-
     # ------------------------------------------------------------------ observation
-    def _nu_dot(self, rows: np.ndarray) -> np.ndarray:
-        out = np.zeros((len(rows), 3))
-        pos = {int(i): k for k, i in enumerate(rows)}
-        for dyn, r in self._groups(rows):
-            nd = dyn.nu_dot(self._x[r], self._thrust[r], self._angle[r], self._env_rows(r),
-                            float(self._phys[r[0]] * self.cfg.physics_dt_s))  # fmt: skip
-            out[[pos[int(i)] for i in r]] = nd
-        return out
+    def _static_edges(self) -> dict[str, np.ndarray]:
+        """Quay edges of every env's world, concatenated (rebuilt when a world changes)."""
+        if self._edges is None:
+            out: dict[str, np.ndarray] = {}
+            for side in ("in", "out"):
+                ps = [getattr(self._static[i], f"p_{side}") for i in range(self.num_envs)]
+                out[f"p_{side}"] = np.concatenate(ps)
+                out[f"q_{side}"] = np.concatenate([getattr(self._static[i], f"q_{side}") for i in range(self.num_envs)])
+                out[f"env_{side}"] = np.repeat(np.arange(self.num_envs), [len(p) for p in ps])
+                out[f"slot_{side}"] = np.zeros(len(out[f"env_{side}"]), np.int64)
+            out["z_top"] = np.array([[self._static[i].z_top] for i in range(self.num_envs)])
+            out["z_bottom"] = np.array([[self._static[i].z_bottom] for i in range(self.num_envs)])
+            self._edges = out
+        return self._edges
 
     def _lidar_sectors(self, rows: np.ndarray) -> np.ndarray:
         n = len(rows)
-        eta = self._x[rows, 0:3]
+        eta = self._core.x[rows, 0:3]
         origin = eta[:, 0:2]
         psi = eta[:, 2]
         lid = self._lidar
         # Static quay: entry through the water outline (slot 0), exit through the outer edge (slot 1).
-        p_in = [self._static[i].p_in for i in rows]
-        env_in = np.repeat(np.arange(n), [len(p) for p in p_in])
-        q_in = np.concatenate([self._static[i].q_in for i in rows])
-        slot0 = np.zeros(len(env_in), np.int64)
-        t_in, _ = lid.crossings(origin, psi, np.concatenate(p_in), q_in, env_in, slot0, 1, farthest=False)
-        p_out = [self._static[i].p_out for i in rows]
-        env_out = np.repeat(np.arange(n), [len(p) for p in p_out])
-        q_out = np.concatenate([self._static[i].q_out for i in rows])
-        slot0 = np.zeros(len(env_out), np.int64)
-        t_out, _ = lid.crossings(origin, psi, np.concatenate(p_out), q_out, env_out, slot0, 1, farthest=False)
-        z_top = np.array([[self._static[i].z_top] for i in rows])
-        z_bot = np.array([[self._static[i].z_bottom] for i in rows])
+        if n == self.num_envs:
+            e = self._static_edges()
+            t_in, _ = lid.crossings(origin, psi, e["p_in"], e["q_in"], e["env_in"], e["slot_in"], 1, farthest=False)
+            t_out, _ = lid.crossings(origin, psi, e["p_out"], e["q_out"], e["env_out"], e["slot_out"], 1,
+                                     farthest=False)  # fmt: skip
+            z_top, z_bot = e["z_top"], e["z_bottom"]
+        else:
+            p_in = [self._static[i].p_in for i in rows]
+            env_in = np.repeat(np.arange(n), [len(p) for p in p_in])
+            q_in = np.concatenate([self._static[i].q_in for i in rows])
+            t_in, _ = lid.crossings(origin, psi, np.concatenate(p_in), q_in, env_in, np.zeros(len(env_in), np.int64),
+                                    1, farthest=False)  # fmt: skip
+            p_out = [self._static[i].p_out for i in rows]
+            env_out = np.repeat(np.arange(n), [len(p) for p in p_out])
+            q_out = np.concatenate([self._static[i].q_out for i in rows])
+            t_out, _ = lid.crossings(origin, psi, np.concatenate(p_out), q_out, env_out,
+                                     np.zeros(len(env_out), np.int64), 1, farthest=False)  # fmt: skip
+            z_top = np.array([[self._static[i].z_top] for i in rows])
+            z_bot = np.array([[self._static[i].z_bottom] for i in rows])
         tins, touts, ztops, zbots = [t_in], [t_out], [z_top], [z_bot]
         T = self._n_traffic
         if T:
-            t = self._phys[rows] * self.cfg.physics_dt_s
-            tp = self._traffic_poses(rows, t)
+            t = self._core.steps[rows] * self.cfg.physics_dt_s
+            tp = self._core.traffic_poses(rows, t)[:, :T]
             ol = self._tr_outline[rows]
             c, s = np.cos(tp[..., 2])[..., None], np.sin(tp[..., 2])[..., None]
             px = tp[..., 0:1] + c * ol[..., 0] - s * ol[..., 1]
@@ -417,9 +308,9 @@ class PortNavigationVectorEnv(VectorEnv):
 
     def _observe(self, rows: np.ndarray) -> np.ndarray:
         prev, cur, nxt = waypoint_triplet(self._wps[rows], self._counts[rows], self._index[rows], self._start[rows])
-        nu = self._x[rows, 3:6]
+        x = self._core.x[rows]
         return port_observation(
-            self._x[rows, 0:3], nu, self._nu_dot(rows), prev, cur, nxt, self._prev_action[rows],
+            x[:, 0:3], x[:, 3:6], self._core.nu_dot(rows), prev, cur, nxt, self._prev_action[rows],
             self._lidar_sectors(rows),
         )  # fmt: skip
 
@@ -435,12 +326,15 @@ class PortNavigationVectorEnv(VectorEnv):
         if a.shape[1] != A or not np.all(np.isfinite(a)):
             raise ValueError(f"actions: must be ({n}, {A}) finite numbers, got shape {np.shape(actions)}")
         thrust, angle = action_to_controls(cfg, a, self._K)
-        self._thrust[:] = thrust
-        self._angle[:] = angle
-        collided = self._step_physics()
+        core = self._core
+        core.thrust[:, : self._K] = thrust
+        core.angle[:, : self._K] = angle
+        core.hit[:] = False
+        core.step(cfg.substeps)
+        collided = core.hit.copy()
         self._steps += 1
         d_now, self._index, d_prev_next, goal = advance_waypoints(
-            self._x[:, 0:2], self._wps, self._counts, self._index, self._d_prev, cfg.waypoint_radius_m
+            core.x[:, 0:2], self._wps, self._counts, self._index, self._d_prev, cfg.waypoint_radius_m
         )
         terms = reward_terms(cfg, self._d_prev, d_now, goal, collided)
         self._d_prev = d_prev_next
@@ -479,8 +373,8 @@ class PortNavigationVectorEnv(VectorEnv):
     def state(self, i: int) -> dict[str, Any]:
         """Pose, velocity, waypoint index and plan of environment i (for tests and tools)."""
         return {
-            "eta_n": self._x[i, 0:3].copy(), "nu_b": self._x[i, 3:6].copy(), "waypoint": int(self._index[i]),
-            "plan": self._plans[i], "traffic": self._traffic[i], "time_s": float(self._phys[i] * self.cfg.physics_dt_s),
+            "eta_n": self._core.x[i, 0:3].copy(), "nu_b": self._core.x[i, 3:6].copy(), "waypoint": int(self._index[i]),
+            "plan": self._plans[i], "traffic": self._core.traffic[i], "time_s": self._core.time_s(i),
         }  # fmt: skip
 
 

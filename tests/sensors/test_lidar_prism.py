@@ -1,4 +1,4 @@
-"""`PrismLidar` (the vector env's 2.5-D LiDAR) on analytic prisms; the per-azimuth fast path against the full one."""
+"""`PrismLidar` (the 2.5-D LiDAR backend, used by the vector env) on analytic prisms; the per-azimuth fast path against the full one."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from asvsim.envs.prism_lidar import PrismLidar
+from asvsim.sensors.lidar_prism import PrismLidar
 
 EL = np.radians(np.linspace(-2.0, -10.0, 8))  # top channel first
 

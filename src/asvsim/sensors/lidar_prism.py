@@ -1,6 +1,6 @@
-"""Batched LiDAR for extruded (2.5-D) worlds: exact planar ranges without a 3-D ray caster.
+"""2.5-D LiDAR backend for extruded worlds: exact planar ranges without a 3-D ray caster.
 
-The vector environment's LiDAR. Every obstacle of a PCG port is a vertical prism: a footprint
+Every obstacle of an extruded world (PCG ports, buoys, hulls) is a vertical prism: a footprint
 polygon between `z_top` (negative = above the water) and `z_bottom` (NED, metres). A LiDAR ray of
 elevation `e < 0` from height `z0` is at depth `z(t) = z0 + t tan(-e)` after planar distance t, so
 it hits a prism where its planar path is inside the footprint *and* z(t) lies in [z_top, z_bottom].
@@ -15,16 +15,71 @@ obstacles whose first footprint interval along a ray is the one hit (exact for c
 for a quay ring whose top is above the sensor, as in the PCG ports).
 
 Only the edges a ray can cross are tested: each edge is projected onto the azimuth grid and paired
-with the rays inside its angular span, so the cost grows with edges + crossings, not edges x rays.
+with the rays inside its angular span (a compiled loop), so the cost grows with edges + crossings,
+not edges x rays.
+
+API
+---
+    lid = PrismLidar.from_cfg(lidar_cfg)                  # a LidarCfg with a full-circle scan
+    lid.scan_objects(eta_n, objects) -> (measurements,)   # nearest planar range per azimuth, m
+    t_in, t_out = lid.crossings(origin_n, psi, p_n, q_n, env, slot, n_slots)   # batched worlds
+    lid.planar_min_ranges(t_in, t_out, z_top, z_bottom, z0) / lid.planar_ranges(...)
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numba import njit
+
+from asvsim.sensors.lidar_pattern import ray_angles_rad
+
+if TYPE_CHECKING:
+    from asvsim.sensors.lidar_cfg import LidarCfg
+    from asvsim.world.scene import SceneObject
 
 _EPS_S = 1e-9
+
+
+@njit(cache=True, nogil=True)
+def _crossings_kernel(ox, oy, psi, px, py, qx, qy, env, slot, n_slots, u, step, cos_r, sin_r, t_min, t_max,
+                      farthest):  # pragma: no cover - compiled
+    two_pi = 2.0 * math.pi
+    for e in range(len(px)):
+        i = env[e]
+        ax, ay = px[e] - ox[i], py[e] - oy[i]
+        bx, by = qx[e] - ox[i], qy[e] - oy[i]
+        th_a = math.atan2(ay, ax) - psi[i]
+        th_b = math.atan2(by, bx) - psi[i]
+        span = (th_b - th_a + math.pi) % two_pi - math.pi
+        lo = th_a if span >= 0 else th_b
+        lo = (lo + math.pi) % two_pi - math.pi
+        width = abs(span)
+        i_lo = int(math.ceil((lo + math.pi) / step - 1e-9))
+        i_hi = int(math.floor((lo + width + math.pi) / step + 1e-9))
+        if i_hi < i_lo:
+            continue
+        c, s = math.cos(psi[i]), math.sin(psi[i])
+        ex, ey = bx - ax, by - ay
+        base = (i * n_slots + slot[e]) * u
+        for j in range(i_lo, i_hi + 1):
+            ray = j % u
+            dx = c * cos_r[ray] - s * sin_r[ray]
+            dy = s * cos_r[ray] + c * sin_r[ray]
+            den = dx * ey - dy * ex
+            if abs(den) <= 1e-15:
+                continue
+            t = (ax * ey - ay * ex) / den
+            sp = (ax * dy - ay * dx) / den
+            if t > 0 and sp >= -1e-9 and sp <= 1 + 1e-9:
+                k = base + ray
+                if t < t_min[k]:
+                    t_min[k] = t
+                if farthest and t > t_max[k]:
+                    t_max[k] = t
 
 
 class PrismLidar:
@@ -51,6 +106,52 @@ class PrismLidar:
         self.channels = len(el)
         a = self.azimuth[: self.unique]
         self._cos, self._sin = np.cos(a), np.sin(a)
+
+    @classmethod
+    def from_cfg(cls, cfg: LidarCfg) -> PrismLidar:
+        """The prism backend of a LiDAR configuration (full circle, channels from the top down)."""
+        if not (math.isclose(cfg.horizontal_fov_start_rad, -math.pi) and math.isclose(cfg.horizontal_fov_end_rad,
+                                                                                        math.pi)):
+            raise ValueError("lidar: the prism backend needs a full-circle scan (horizontal FOV -180..180 deg)")
+        _az, el = ray_angles_rad(cfg)
+        channels = el[: cfg.channels]
+        if not np.allclose(np.sort(channels)[::-1], channels):
+            raise ValueError("lidar: the prism backend needs the channels ordered from the top one down")
+        return cls(cfg.measurements_per_cycle, channels, cfg.range_m)
+
+    def scan_objects(self, eta_n: np.ndarray, objects: Sequence[SceneObject], z0: float) -> np.ndarray:
+        """Nearest planar range over the channels per azimuth (measurements,), m (inf: no return),
+        of a sensor at body pose eta_n (x, y, psi; world NED) and depth z0 (NED, m) among extruded
+        objects (`SceneObject` footprints with holes; an object with holes is entered through its
+        hole rings and left through its outline, one without through its outline)."""
+        origin = np.asarray(eta_n, float)[None, :2]
+        psi = np.asarray(eta_n, float)[2:3]
+        objs = [o for o in objects if len(o.footprint_n) >= 3]
+        n = len(objs)
+        if n == 0:
+            return np.full(self.measurements, np.inf)
+        p_in, q_in, s_in, p_out, q_out, s_out = [], [], [], [], [], []
+        for k, o in enumerate(objs):
+            rings = [np.asarray(h, float) for h in o.holes_n] if o.holes_n else [np.asarray(o.footprint_n, float)]
+            for r in rings:
+                p_in.append(r)
+                q_in.append(np.roll(r, -1, axis=0))
+                s_in.append(np.full(len(r), k))
+            if o.holes_n:
+                r = np.asarray(o.footprint_n, float)
+                p_out.append(r)
+                q_out.append(np.roll(r, -1, axis=0))
+                s_out.append(np.full(len(r), k))
+        p, q, s = np.concatenate(p_in), np.concatenate(q_in), np.concatenate(s_in)
+        t_in, t_far = self.crossings(origin, psi, p, q, np.zeros(len(p), np.int64), s, n)
+        if p_out:
+            po, qo, so = np.concatenate(p_out), np.concatenate(q_out), np.concatenate(s_out)
+            t_exit, _ = self.crossings(origin, psi, po, qo, np.zeros(len(po), np.int64), so, n, farthest=False)
+            holed = np.array([bool(o.holes_n) for o in objs])
+            t_far = np.where(holed[None, :, None], t_exit, t_far)
+        z_top = np.array([[o.z_top for o in objs]], float)
+        z_bot = np.array([[o.z_bottom for o in objs]], float)
+        return self.planar_min_ranges(t_in, t_far, z_top, z_bot, float(z0))[0]
 
     def crossings(
         self,
@@ -85,40 +186,15 @@ class PrismLidar:
 
         if len(p_n) == 0:
             return shaped()
-        o = origin_n[env]
-        a = p_n - o
-        b = q_n - o
-        th_a = np.arctan2(a[:, 1], a[:, 0]) - psi[env]
-        th_b = np.arctan2(b[:, 1], b[:, 0]) - psi[env]
-        span = np.mod(th_b - th_a + math.pi, 2 * math.pi) - math.pi
-        lo = np.where(span >= 0, th_a, th_b)
-        lo = np.mod(lo + math.pi, 2 * math.pi) - math.pi  # [-pi, pi)
-        width = np.abs(span)
-        i_lo = np.ceil((lo + math.pi) / self.step - 1e-9).astype(np.int64)
-        i_hi = np.floor((lo + width + math.pi) / self.step + 1e-9).astype(np.int64)
-        counts = np.maximum(i_hi - i_lo + 1, 0)
-        total = int(counts.sum())
-        if total == 0:
-            return shaped()
-        edge = np.repeat(np.arange(len(p_n)), counts)
-        first = np.repeat(np.cumsum(counts) - counts, counts)
-        ray = (i_lo[edge] + (np.arange(total) - first)) % u
-        e_env = env[edge]
-        c, s = np.cos(psi[e_env]), np.sin(psi[e_env])
-        rc, rs = self._cos[ray], self._sin[ray]
-        dx = c * rc - s * rs  # world direction of the ray
-        dy = s * rc + c * rs
-        ax, ay = a[edge, 0], a[edge, 1]
-        ex, ey = b[edge, 0] - ax, b[edge, 1] - ay
-        den = dx * ey - dy * ex
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (ax * ey - ay * ex) / den
-            sp = (ax * dy - ay * dx) / den
-        ok = (np.abs(den) > 1e-15) & (t > 0) & (sp >= -_EPS_S) & (sp <= 1 + _EPS_S)
-        flat = (e_env * n_slots + slot[edge]) * u + ray
-        np.minimum.at(t_min, flat[ok], t[ok])
-        if t_max is not None:
-            np.maximum.at(t_max, flat[ok], t[ok])
+        tmax = t_max if t_max is not None else np.empty(0)
+        _crossings_kernel(
+            np.ascontiguousarray(origin_n[:, 0], float), np.ascontiguousarray(origin_n[:, 1], float),
+            np.ascontiguousarray(psi, float), np.ascontiguousarray(p_n[:, 0], float),
+            np.ascontiguousarray(p_n[:, 1], float), np.ascontiguousarray(q_n[:, 0], float),
+            np.ascontiguousarray(q_n[:, 1], float), np.ascontiguousarray(env, np.int64),
+            np.ascontiguousarray(slot, np.int64), int(n_slots), u, self.step, self._cos, self._sin, t_min, tmax,
+            t_max is not None,
+        )  # fmt: skip
         return shaped()
 
     def planar_ranges(
