@@ -15,6 +15,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Literal
 
+from asvsim.dynamics import MODES, PhysicsMode
+
 ActionKind = Literal["paper", "bow", "reverse", "bow_reverse"]
 ACTION_KINDS: tuple[str, ...] = ("paper", "bow", "reverse", "bow_reverse")
 
@@ -194,7 +196,7 @@ class PortNavConfig:
     time_penalty: float = 0.1
     goal_reward: float = 500.0
     collision_penalty: float = 100.0
-    mode: Literal["paper", "asvsim"] = "paper"
+    mode: PhysicsMode = "paper"
     lidar: LidarSpec = field(default_factory=LidarSpec)
     world: WorldSpec = field(default_factory=WorldSpec)
     randomization: RandomizationSpec = field(default_factory=RandomizationSpec)
@@ -202,7 +204,7 @@ class PortNavConfig:
     def __post_init__(self) -> None:
         if self.action not in ACTION_KINDS:
             raise ValueError(f"action: must be one of {', '.join(ACTION_KINDS)}, got {self.action!r}")
-        if self.mode not in ("paper", "asvsim"):
+        if self.mode not in MODES:
             raise ValueError(f"mode: must be 'paper' or 'asvsim', got {self.mode!r}")
         if not isinstance(self.vessel, str) or not self.vessel:
             raise ValueError(f"vessel: must be a registry name, got {self.vessel!r}")

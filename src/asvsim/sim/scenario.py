@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from asvsim.dynamics import MODES, PhysicsMode
 from asvsim.world.environments import build_pcg_world, build_world, check_keys, number, read_scenario_file
 from asvsim.world.pcg import PortChannel
 from asvsim.world.scene import Scene
@@ -79,7 +80,7 @@ class Scenario:
     scene: Scene
     vessels: tuple[VesselSpec, ...]
     seed: int = 0
-    mode: str = "paper"
+    mode: PhysicsMode = "paper"
     physics_dt_s: float = 0.01
     disturbances: DisturbanceSpec = field(default_factory=DisturbanceSpec)
     traffic: TrafficConfig | None = None
@@ -106,9 +107,10 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
     seed = data.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise ValueError(f"seed: must be an integer, got {seed!r}")
-    mode = data.get("mode", "paper")
-    if mode not in ("paper", "asvsim"):
-        raise ValueError(f"mode: must be 'paper' or 'asvsim', got {mode!r}")
+    mode_value = data.get("mode", "paper")
+    if mode_value not in MODES:
+        raise ValueError(f"mode: must be 'paper' or 'asvsim', got {mode_value!r}")
+    mode: PhysicsMode = "asvsim" if mode_value == "asvsim" else "paper"
     dt = number(data, "physics_dt_s", "scenario", 0.01, lo=0.0, lo_open=True)
     if dt > 0.5:
         raise ValueError(f"physics_dt_s: must be <= 0.5 s, got {dt}")
