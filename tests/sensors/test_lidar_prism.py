@@ -1,4 +1,5 @@
-"""`PrismLidar` (the 2.5-D LiDAR backend, used by the vector env) on analytic prisms; the per-azimuth fast path against the full one."""
+"""`PrismLidar`, the 2.5-D LiDAR backend: analytic prisms, the fast path against the full one, and
+agreement with the Embree LiDAR in a PCG port with traffic."""
 
 from __future__ import annotations
 
@@ -71,3 +72,37 @@ def test_fast_path_equals_full_min_over_channels_random():
     np.testing.assert_array_equal(fast, full)
     assert np.isfinite(fast).any() and np.isinf(fast).any()
     np.testing.assert_array_equal(fast[:, -1], fast[:, 0])  # +180 deg repeats -180 deg
+
+
+def test_scan_objects_agrees_with_embree_in_a_pcg_port_with_traffic():
+    from asvsim.sensors.frames import BodyPose, SensorMount
+    from asvsim.sensors.lidar import Lidar
+    from asvsim.sensors.lidar_cfg import LidarCfg
+    from asvsim.sensors.world_view import CasterCache
+    from asvsim.sim import Simulator
+
+    cfg = LidarCfg(
+        name="lidar", channels=8, measurements_per_cycle=450, range_m=1000.0, rotations_per_s=4.0,
+        horizontal_fov_start_rad=-math.pi, horizontal_fov_end_rad=math.pi, vertical_fov_upper_rad=math.radians(-2),
+        vertical_fov_lower_rad=math.radians(-10), mount=SensorMount(p_bs_b=(0.0, 0.0, -1.0)),
+    )  # fmt: skip
+    sim = Simulator.from_scenario("pcg_port", seed=3)
+    ego = sim.vessel_names[0]
+    sim.set_controls(ego, [0.6, 0.6], [0.52, 0.5])
+    prism = PrismLidar.from_cfg(cfg)
+    embree = Lidar(cfg, casters=CasterCache())
+    hits = 0
+    for _ in range(4):
+        sim.step(300)
+        eta = sim.vessel_state(ego).eta_n
+        objs = [o for o in sim.all_objects() if o.name != ego]
+        got = prism.scan_objects(eta, objs, z0=-1.0)
+        data = embree.measure(embree.casters.for_sim(sim), BodyPose.from_eta(eta[None, :]), sim.all_objects(),
+                              time_s=sim.time_s)  # fmt: skip
+        planar = np.where(np.isfinite(data.ranges_m), np.hypot(data.points_s[..., 0], data.points_s[..., 1]), np.inf)
+        ref = planar.reshape(-1)[: 450 * 8].reshape(450, 8).min(axis=1)
+        both = np.isfinite(ref) & np.isfinite(got)
+        assert np.array_equal(np.isfinite(ref), np.isfinite(got))
+        np.testing.assert_allclose(got[both], ref[both], rtol=1e-5, atol=5e-3)
+        hits += int(both.sum())
+    assert hits > 1000
