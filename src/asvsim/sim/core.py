@@ -437,15 +437,21 @@ class WorldCore:
         """Advance the vessels (and model traffic) of `worlds` (None = all) by nsteps."""
         V = self.n_vessels
         dt = self.physics_dt
+        wmask = None
+        if worlds is not None:
+            wmask = np.zeros(self.n_worlds, bool)
+            wmask[worlds] = True
+            if wmask.all():
+                worlds = None
         for g in self.groups():
-            if worlds is None:
+            if worlds is None or wmask is None:
                 idx, env = g.index, self._env(g)
                 t = self.time_s(int(g.rows[0]) // V)
                 if self.mode == "asvsim" and self.n_worlds > 1:
                     self._integrate_by_clock(g, g.rows, nsteps)
                     continue
             else:
-                sel = np.isin(g.rows // V, worlds)
+                sel = wmask[g.rows // V]
                 if not sel.any():
                     continue
                 if sel.all():
