@@ -5,8 +5,8 @@ ValueError naming the field and the allowed values. `default_config()` is the pa
 variants are built with `dataclasses.replace` or the named factories below.
 
 Units: SI (m, s, rad) except the normalised thruster commands (thrust s, angle a with 0.5 =
-straight ahead, as `asvsim.dynamics.VesselDynamics.validate_controls`) and the LiDAR's field of
-view in degrees (as the paper's table).
+straight ahead, as `asvsim.dynamics.VesselDynamics.validate_controls`); the LiDAR is an
+`asvsim.sensors.lidar_cfg.LidarCfg` (the one sensor configuration type), read back in degrees.
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from asvsim.dynamics import MODES, PhysicsMode
+from asvsim.sensors.frames import SensorMount
+from asvsim.sensors.lidar_cfg import LidarCfg
 
 ActionKind = Literal["paper", "bow", "reverse", "bow_reverse"]
 ACTION_KINDS: tuple[str, ...] = ("paper", "bow", "reverse", "bow_reverse")
@@ -44,41 +46,77 @@ def _int(name: str, v: object, lo: int) -> None:
         raise ValueError(f"{name}: must be an integer >= {lo}, got {v!r}")
 
 
+def paper_lidar() -> LidarCfg:
+    """The agent's LiDAR of the paper's Table 5: 8 channels x 450 steps over the full circle, 1 km,
+    -10..-2 deg, 1 m above the water line (the height is not given by the paper; 1 m keeps buoys and
+    quay walls in view down to 0 m); one revolution per decision at 4 Hz."""
+    return LidarCfg(
+        name="lidar", channels=8, measurements_per_cycle=450, range_m=1000.0, rotations_per_s=4.0,
+        horizontal_fov_start_rad=-math.pi, horizontal_fov_end_rad=math.pi, vertical_fov_upper_rad=math.radians(-2.0),
+        vertical_fov_lower_rad=math.radians(-10.0), mount=SensorMount(p_bs_b=(0.0, 0.0, -1.0)),
+    )  # fmt: skip
+
+
 @dataclass(frozen=True, kw_only=True)
 class LidarSpec:
-    """The agent's LiDAR (paper Table 5) and its pooling into sectors.
+    """The agent's LiDAR (a `asvsim.sensors.lidar_cfg.LidarCfg`) and its pooling into sectors.
 
     Attributes:
-        channels: lasers (8).
-        measurements_per_cycle: azimuth steps per channel (450), both ends of the FOV measured.
-        range_m: maximum range along the ray, m (1000).
-        vertical_fov_deg: (lower, upper) elevation of the lowest and highest channel, degrees,
-            positive up ((-10, -2)).
-        mount_z_m: sensor height in the body frame, m, NED (negative = above the water line).
-            Not given by the paper; -1.0 keeps buoys and quay walls in view down to 0 m.
+        sensor: the LiDAR configuration (default `paper_lidar()`); the task needs a full-circle
+            scan, downward channels (both FOV bounds < 0) and a mount at most 50 m above the water.
+            Its `rotations_per_s` is replaced by the task's `control_hz` (one scan per decision).
         sectors: number of equal azimuth sectors the ranges are min-pooled into (36 = 10 deg).
+
+    The LiDAR's fields read through: `channels`, `measurements_per_cycle`, `range_m`,
+    `vertical_fov_deg` ((lower, upper), degrees, positive up), `mount_z_m` (NED, negative = above
+    the water line), `n_rays`.
     """
 
-    channels: int = 8
-    measurements_per_cycle: int = 450
-    range_m: float = 1000.0
-    vertical_fov_deg: tuple[float, float] = (-10.0, -2.0)
-    mount_z_m: float = -1.0
+    sensor: LidarCfg = field(default_factory=paper_lidar)
     sectors: int = 36
 
     def __post_init__(self) -> None:
-        _int("lidar.channels", self.channels, 1)
-        _int("lidar.measurements_per_cycle", self.measurements_per_cycle, 2)
+        if not isinstance(self.sensor, LidarCfg):
+            raise ValueError(f"lidar.sensor: must be a LidarCfg, got {type(self.sensor).__name__}")
         _int("lidar.sectors", self.sectors, 1)
-        _finite("lidar.range_m", self.range_m, 0.0, lo_open=True)
-        lo, hi = _pair("lidar.vertical_fov_deg", self.vertical_fov_deg, -89.0, -0.01)
-        object.__setattr__(self, "vertical_fov_deg", (lo, hi))
+        c = self.sensor
+        if not (math.isclose(c.horizontal_fov_start_rad, -math.pi) and math.isclose(c.horizontal_fov_end_rad, math.pi)):
+            raise ValueError("lidar.sensor: horizontal FOV must be the full circle (-180..180 deg)")
+        if c.measurements_per_cycle < 2:
+            raise ValueError(f"lidar.sensor.measurements_per_cycle: must be >= 2, got {c.measurements_per_cycle}")
+        lo, hi = self.vertical_fov_deg
+        _pair("lidar.vertical_fov_deg", (lo, hi), -89.0, -0.01)
         _finite("lidar.mount_z_m", self.mount_z_m, -50.0, 0.0)
-        if self.sectors > self.measurements_per_cycle - 1:
+        if self.sectors > c.measurements_per_cycle - 1:
             raise ValueError(
-                f"lidar.sectors: must be <= measurements_per_cycle - 1 ({self.measurements_per_cycle - 1}), "
+                f"lidar.sectors: must be <= measurements_per_cycle - 1 ({c.measurements_per_cycle - 1}), "
                 f"got {self.sectors}"
             )
+
+    @property
+    def channels(self) -> int:
+        """Lasers."""
+        return self.sensor.channels
+
+    @property
+    def measurements_per_cycle(self) -> int:
+        """Azimuth steps per channel, both ends of the FOV measured."""
+        return self.sensor.measurements_per_cycle
+
+    @property
+    def range_m(self) -> float:
+        """Maximum range along the ray, m."""
+        return self.sensor.range_m
+
+    @property
+    def vertical_fov_deg(self) -> tuple[float, float]:
+        """(lower, upper) elevation of the lowest and highest channel, degrees, positive up."""
+        return (math.degrees(self.sensor.vertical_fov_lower_rad), math.degrees(self.sensor.vertical_fov_upper_rad))
+
+    @property
+    def mount_z_m(self) -> float:
+        """Sensor height in the body frame, m, NED (negative = above the water line)."""
+        return float(self.sensor.mount.p_bs_b[2])
 
     @property
     def n_rays(self) -> int:

@@ -39,7 +39,7 @@ Version history:
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from typing import Any
 
 import gymnasium as gym
@@ -59,7 +59,7 @@ from asvsim.envs.episode import (
 )
 from asvsim.envs.observation import obs_size, pool_sectors, port_observation, waypoint_triplet
 from asvsim.envs.reward import TERM_NAMES, advance_waypoints, reward_terms, total
-from asvsim.sensors.frames import BodyPose, SensorMount
+from asvsim.sensors.frames import BodyPose
 from asvsim.sensors.lidar import Lidar
 from asvsim.sensors.lidar_cfg import LidarCfg
 from asvsim.sensors.world_view import CasterCache
@@ -70,14 +70,8 @@ EGO = "ego"
 
 
 def lidar_cfg(cfg: PortNavConfig) -> LidarCfg:
-    """The Embree LiDAR configuration of the task (paper Table 5)."""
-    lo, hi = cfg.lidar.vertical_fov_deg
-    return LidarCfg(
-        name="lidar", channels=cfg.lidar.channels, measurements_per_cycle=cfg.lidar.measurements_per_cycle,
-        range_m=cfg.lidar.range_m, rotations_per_s=cfg.control_hz, horizontal_fov_start_rad=-math.pi,
-        horizontal_fov_end_rad=math.pi, vertical_fov_upper_rad=math.radians(hi),
-        vertical_fov_lower_rad=math.radians(lo), mount=SensorMount(p_bs_b=(0.0, 0.0, cfg.lidar.mount_z_m)),
-    )  # fmt: skip
+    """The task's LiDAR configuration (paper Table 5): `cfg.lidar.sensor`, one scan per decision."""
+    return dataclasses.replace(cfg.lidar.sensor, rotations_per_s=cfg.control_hz)
 
 
 def spaces_for(cfg: PortNavConfig) -> tuple[gym.spaces.Box, gym.spaces.Box]:

@@ -1,0 +1,85 @@
+"""World core (issue 12): old and new code side by side in one run.
+
+    python benchmarks/bench_world_core.py --baseline OLD/src [--new NEW/src] [--seconds 4] [--repeats 2]
+
+Every figure is measured in a fresh subprocess pinned to one core (`taskset -c 1` when available),
+alternating baseline and new code, `--repeats` times each; the best repeat is printed (the machine
+is shared, so the best is the least disturbed). Figures:
+
+* `vector_env_64_steps_per_s`: `PortNavigationVectorEnv(64)`, paper LiDAR (3,600 rays), env-steps/s;
+* `single_env_steps_per_s`: `PortNavigationEnv` (Simulator + Embree LiDAR), steps/s;
+* `sim_steps_per_s_step2000`: `Simulator.step(2000)` in pcg_port (1 vessel, 6 traffic), physics steps/s;
+* `sim_steps_per_s_step1`: the same one `step()` call per physics step;
+* `dynamics_batch_1`: one-vessel `VesselDynamics.step` calls per second (validated commands).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+SNIPPETS = {
+    "vector_env_64_steps_per_s": "from asvsim.envs.bench import _vector_env_rate as f; r = f(64, S)",
+    "single_env_steps_per_s": "from asvsim.envs.bench import _single_env_rate as f; r = f(S)",
+    "sim_steps_per_s_step2000": (
+        "import time\nfrom asvsim.sim import Simulator\nsim = Simulator.from_scenario('pcg_port', seed=0)\n"
+        "n0 = sim.vessel_names[0]; sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n"
+        "k = 0; t0 = time.perf_counter()\nwhile time.perf_counter() - t0 < S:\n    sim.step(2000); k += 2000\n"
+        "r = k / (time.perf_counter() - t0)"
+    ),
+    "sim_steps_per_s_step1": (
+        "import time\nfrom asvsim.sim import Simulator\nsim = Simulator.from_scenario('pcg_port', seed=0)\n"
+        "n0 = sim.vessel_names[0]; sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n"
+        "k = 0; t0 = time.perf_counter()\nwhile time.perf_counter() - t0 < S:\n"
+        "    for _ in range(200):\n        sim.step()\n    k += 200\n"
+        "r = k / (time.perf_counter() - t0)"
+    ),
+    "dynamics_batch_1": (
+        "from asvsim.cli.bench_dynamics import _rate\nfrom asvsim.dynamics import VesselDynamics\n"
+        "from asvsim.vessels import get_vessel\n"
+        "r = _rate(VesselDynamics(get_vessel('milliampere')), 1, 1, min_time_s=S)"
+    ),
+}
+
+
+def _measure(src: str, snippet: str, seconds: float) -> float:
+    code = snippet.replace("(S)", f"({seconds})").replace(", S)", f", {seconds})").replace("< S", f"< {seconds}")
+    code = code.replace("min_time_s=S", f"min_time_s={seconds}") + "\nprint(r)"
+    cmd = [sys.executable, "-c", code]
+    if shutil.which("taskset"):
+        cmd = ["taskset", "-c", "1", *cmd]
+    env = {**os.environ, "PYTHONPATH": src}
+    out = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--baseline", required=True, help="src folder of the old code")
+    ap.add_argument("--new", default=str(Path(__file__).resolve().parents[1] / "src"), help="src folder of the new code")
+    ap.add_argument("--seconds", type=float, default=4.0)
+    ap.add_argument("--repeats", type=int, default=2)
+    ap.add_argument("--only", nargs="*", default=None, help="figure names to measure")
+    args = ap.parse_args()
+    res: dict[str, dict[str, float]] = {}
+    for name, snippet in SNIPPETS.items():
+        if args.only and name not in args.only:
+            continue
+        best = {"baseline": 0.0, "new": 0.0}
+        for _ in range(args.repeats):
+            for tag, src in (("baseline", args.baseline), ("new", args.new)):
+                best[tag] = max(best[tag], _measure(src, snippet, args.seconds))
+        best["ratio"] = best["new"] / best["baseline"]
+        res[name] = {k: round(v, 2 if k == "ratio" else 1) for k, v in best.items()}
+        print(name, res[name], flush=True)
+    print(json.dumps(res))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
