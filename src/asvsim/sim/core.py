@@ -38,18 +38,17 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from shapely.geometry import Polygon
 
 from asvsim.dynamics import Disturbances, PhysicsMode, VesselDynamics
 from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
+from asvsim.sim.contacts import detect_contacts, screen_contacts
 from asvsim.sim.types import CollisionInfo
-from asvsim.world.collision import Contact, StaticCollider, footprint_contact, grounding_contact
-from asvsim.world.scene import Bathymetry, Scene, SemanticClass, hull_footprint
+from asvsim.world.collision import StaticCollider
+from asvsim.world.scene import Bathymetry, Scene, hull_footprint
 from asvsim.world.traffic import TrafficObject
 
 #: longest stretch integrated in one call before the contact screen, s.
 MAX_CHUNK_S = 0.25
-_MARGIN_M = 1.0  # extra reach of the screen (path curvature within a chunk)
 DIST_FIELDS = ("current_speed_mps", "current_dir_rad", "wind_speed_mps", "wind_dir_rad", "wind_force_n",
                "wind_force_dir_rad")  # fmt: skip
 
@@ -141,7 +140,7 @@ class WorldCore:
         self._npc_dyn: dict[str, VesselDynamics] = {}
         self._tr: dict[str, np.ndarray] = {}
         self._tr_dirty = True
-        self._clear_geom: list[shapely.Geometry | None] = [None] * n
+        self.clear_geom: list[shapely.Geometry | None] = [None] * n
         self._chunkable = np.zeros(B, bool)
         # state
         self.x = np.zeros((n, 6))
@@ -155,7 +154,7 @@ class WorldCore:
         self.budget = np.zeros(n)
         self.last_xy = np.zeros((n, 2))
         self.npc: list[dict[str, list]] = [{} for _ in range(B)]
-        self._radius = np.zeros(n)
+        self.radius = np.zeros(n)
         self._slot_depth = np.full(n, np.nan)  # constant depth of each slot's world (nan: bathymetry)
 
     # ------------------------------------------------------------------ model
@@ -176,7 +175,7 @@ class WorldCore:
             if old is None or old.dyn is not vessel.dyn:
                 self._groups = None
             s = self.slot(b, v)
-            self._radius[s] = vessel.radius_m
+            self.radius[s] = vessel.radius_m
             S, K = vessel.dyn.state_size, vessel.dyn.n_thrusters
             if S > self.x.shape[1]:
                 self.x = np.hstack([self.x, np.zeros((len(self.x), S - self.x.shape[1]))])
@@ -193,7 +192,7 @@ class WorldCore:
             s = self.slot(b, v)
             self._slot_depth[s] = np.nan if w is None or w.const_depth is None else w.const_depth
             if w is not None and vs is not None:
-                self._clear_geom[s] = w.collider.clearance_geometry(vs.air_draft_m, vs.draft_m)
+                self.clear_geom[s] = w.collider.clearance_geometry(vs.air_draft_m, vs.draft_m)
         self._chunkable[b] = (
             w is not None and w.const_depth is not None and self.mode == "paper" and not self.npc[b]
             and all(vs is not None and w.const_depth >= vs.draft_m for vs in slots)
@@ -265,7 +264,9 @@ class WorldCore:
             npcs[vtype] = [x, thrust, np.full_like(thrust, 0.5), [it[0] for it in items]]
         self.npc[b] = npcs
 
-    def _traffic_arrays(self) -> dict[str, np.ndarray]:
+    def traffic_arrays(self) -> dict[str, np.ndarray]:
+        """Traffic plans as (B, T) arrays: eta0 (B, T, 3), speed (m/s; moving straight or along
+        waypoints, else 0), t0 (s), radius (m), valid; `special`: (b, k) of waypoint/model objects."""
         if self._tr_dirty:
             B = self.n_worlds
             T = max((len(t) for t in self.traffic), default=0)
@@ -301,7 +302,7 @@ class WorldCore:
 
     def traffic_poses(self, worlds: np.ndarray, t: np.ndarray) -> np.ndarray:
         """(n, T, 3) traffic poses of `worlds` at their times t (n,), s (padding: zeros)."""
-        tr = self._traffic_arrays()
+        tr = self.traffic_arrays()
         e0 = tr["eta0"][worlds]
         speed = tr["speed"][worlds]
         d = speed * (np.asarray(t, float)[:, None] - tr["t0"][worlds])
@@ -514,7 +515,7 @@ class WorldCore:
         for b in ws:
             self.steps[b] += 1
         for b in ws:
-            self._detect(int(b), before)
+            detect_contacts(self, int(b), before)
 
     def _chunk_step(self, k: int) -> None:
         V = self.n_vessels
@@ -525,7 +526,7 @@ class WorldCore:
         budget0, last0 = self.budget.copy(), self.last_xy.copy()
         self._integrate(None if len(slow_w) == 0 else chunk_w, k)
         self.steps[chunk_w] += k
-        near_w = self._screen(chunk_w, x0, steps0, k)
+        near_w = screen_contacts(self, chunk_w, x0, steps0, k)
         redo = np.union1d(near_w, slow_w).astype(np.int64)
         if len(near_w):
             rows = (near_w[:, None] * V + np.arange(V)[None, :]).ravel()
@@ -537,126 +538,3 @@ class WorldCore:
             for _ in range(k):
                 self._single_step(redo)
 
-    def _screen(self, worlds: np.ndarray, x0: np.ndarray, steps0: np.ndarray, k: int) -> np.ndarray:
-        """Worlds of `worlds` that might have touched something during the last k steps."""
-        V = self.n_vessels
-        rows = (worlds[:, None] * V + np.arange(V)[None, :]).ravel()
-        p0, p1 = x0[rows, 0:2], self.x[rows, 0:2]
-        travel = np.hypot(p1[:, 0] - p0[:, 0], p1[:, 1] - p0[:, 1])
-        radius = self._radius[rows]
-        near = np.zeros(len(rows), bool)
-        # static world: the clearance budget, else the distance from the start point
-        moved = np.hypot(p1[:, 0] - self.last_xy[rows, 0], p1[:, 1] - self.last_xy[rows, 1])
-        ok = self.budget[rows] - moved - _MARGIN_M > 0.0
-        need = np.flatnonzero(~ok)
-        if len(need):
-            geoms = [self._clear_geom[int(s)] for s in rows[need]]
-            have = np.array([g is not None for g in geoms])
-            clear = np.full(len(need), math.inf)
-            if have.any():
-                gi = np.array([g for g in geoms if g is not None], dtype=object)
-                clear[have] = shapely.distance(gi, shapely.points(p0[need[have]]))
-            clear = clear - radius[need]
-            fine = clear - travel[need] - _MARGIN_M > 0.05
-            self.budget[rows[need[fine]]] = np.minimum(clear[fine], 1e300) - travel[need[fine]]
-            near[need[~fine]] = True
-        okr = rows[ok]
-        self.budget[okr] -= moved[ok]
-        self.last_xy[rows] = p1
-        # traffic
-        tr = self._traffic_arrays()
-        if tr["valid"].shape[1]:
-            w_rows = rows // V
-            sweep = tr["speed"][w_rows] * (k * self.physics_dt)
-            reach = radius[:, None] + tr["radius"][w_rows] + travel[:, None] + sweep + _MARGIN_M
-            for pos, st in ((p0, steps0[worlds]), (p1, self.steps[worlds])):
-                tp = self.traffic_poses(worlds, st * self.physics_dt)
-                tp = np.repeat(tp, V, axis=0)
-                dist = np.hypot(tp[..., 0] - pos[:, None, 0], tp[..., 1] - pos[:, None, 1])
-                near |= np.any((dist < reach) & tr["valid"][w_rows], axis=1)
-        # other vessels of the same world
-        if V > 1:
-            n = len(worlds)
-            q0, q1 = p0.reshape(n, V, 2), p1.reshape(n, V, 2)
-            r = radius.reshape(n, V)
-            tv = travel.reshape(n, V)
-            reach = r[:, :, None] + r[:, None, :] + tv[:, :, None] + tv[:, None, :] + _MARGIN_M
-            off = ~np.eye(V, dtype=bool)[None]
-            for q in (q0, q1):
-                d = np.hypot(q[:, :, None, 0] - q[:, None, :, 0], q[:, :, None, 1] - q[:, None, :, 1])
-                near |= np.any((d < reach) & off, axis=2).ravel()
-        return worlds[np.any(near.reshape(len(worlds), V), axis=1)]
-
-    # ------------------------------------------------------------------ contacts
-    def _detect(self, b: int, before: np.ndarray) -> None:
-        """The per-step contact test of world b (after a step from `before`), with the response."""
-        V = self.n_vessels
-        w = self.worlds[b]
-        assert w is not None
-        t = self.time_s(b)
-        base = b * V
-        slots = [self.vessel(base + v) for v in range(V)]
-        poses = [self.x[base + v, 0:3] for v in range(V)]  # views: a response is seen by later vessels
-        hulls: dict[int, np.ndarray] = {}
-
-        def hull(v: int) -> np.ndarray:
-            if v not in hulls:
-                hulls[v] = slots[v].hull(poses[v])
-            return hulls[v]
-
-        traffic_now = [(o, self.traffic_pose(b, o, t)) for o in self.traffic[b]]
-        ids: dict[str, int] | None = None
-        deep = w.const_depth is not None
-        for v in range(V):
-            s = base + v
-            vs = slots[v]
-            contact: Contact | None = None
-            # Static world, broad phase: a vessel whose centre was `budget` metres further from
-            # every obstacle than its hull radius cannot touch one before moving that far.
-            pos = poses[v][:2]
-            last = self.last_xy[s]
-            moved = math.hypot(pos[0] - last[0], pos[1] - last[1])
-            last[0], last[1] = float(pos[0]), float(pos[1])
-            self.budget[s] -= moved
-            if self.budget[s] <= 0.0:
-                clear = w.collider.clearance(pos, vs.air_draft_m, vs.draft_m) - vs.radius_m
-                if clear > 0.05:
-                    self.budget[s] = clear
-                else:
-                    self.budget[s] = 0.0
-                    contact = w.collider.check(hull(v), vs.air_draft_m, vs.draft_m)
-            hull_poly = None
-            for o, eta_o in traffic_now:
-                if contact is not None:
-                    break
-                r_o = 0.5 * math.hypot(o.length_m, o.beam_m)
-                if math.hypot(eta_o[0] - pos[0], eta_o[1] - pos[1]) > vs.radius_m + r_o:
-                    continue
-                ids = ids or self.dynamic_ids(b)
-                hull_poly = hull_poly or Polygon(hull(v))
-                other = Polygon(o.footprint_at_pose(eta_o))
-                contact = footprint_contact(hull(v), other, o.name, ids[o.name], o.semantic, hull_poly)
-            for m in range(V):
-                if contact is not None:
-                    break
-                if m == v or math.hypot(*(poses[m][:2] - pos)) > vs.radius_m + slots[m].radius_m:
-                    continue
-                ids = ids or self.dynamic_ids(b)
-                hull_poly = hull_poly or Polygon(hull(v))
-                name = self.vessel_names[m]
-                contact = footprint_contact(hull(v), Polygon(hull(m)), name, ids[name], SemanticClass.VESSEL,
-                                            hull_poly)  # fmt: skip
-            if contact is None and not (deep and float(w.const_depth) >= vs.draft_m):  # type: ignore[arg-type]
-                contact = grounding_contact(w.scene, hull(v), pos, vs.draft_m)
-            if contact is None:
-                continue
-            prev = self.info[s]
-            self.info[s] = CollisionInfo(
-                True, contact.object_name, contact.object_id, contact.semantic, contact.position_n,
-                contact.normal_n, contact.penetration_m, t, prev.collision_count + 1,
-            )  # fmt: skip
-            self.hit[s] = True
-            if self.collision_response == "stop":
-                self.x[s, 0:3] = before[s, 0:3]
-                self.x[s, 3:6] = 0.0
-                self.budget[s] = 0.0
