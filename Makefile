@@ -17,7 +17,7 @@ $(PY):
 	$(PIP) install --upgrade pip setuptools wheel
 
 $(STAMP): $(PY) pyproject.toml
-	$(PIP) install -e ".[dev,rl]"
+	$(PIP) install -e ".[dev,rl,viz]"
 	touch $(STAMP)
 
 install: apt-deps $(STAMP)

@@ -32,6 +32,7 @@ COMMAND_MODULES = [
     "asvsim.cli.train",
     "asvsim.cli.eval",
     "asvsim.cli.serve",
+    "asvsim.cli.replay",
 ]
 
 

@@ -15,6 +15,11 @@ collisions, the geometry hash and the speed (simulated seconds per wall-clock se
 With `--settings FILE` an AirSim settings.json (SimMode "Vessel") supplies the vessels, their
 start poses (NED metres from the scenario's start) and sensors, exactly as `asvsim serve` reads
 it; SCENARIO then only supplies the world.
+
+Recording: `--video run.mp4` (map, LiDAR, radar, camera panels and HUD at `--fps` frames per
+simulated second), `--mcap run.mcap` (Foxglove / Lichtblick), `--rerun`, `--rerun-save run.rrd`,
+`--rerun-serve` (Rerun viewer; web viewer on 127.0.0.1). `asvsim replay run.mcap --video v.mp4`
+draws a recording again.
 """
 
 from __future__ import annotations
@@ -47,9 +52,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", metavar="FILE.csv", help="write the trajectory CSV here")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--settings", metavar="SETTINGS.json", help="AirSim settings.json for vessels and sensors")
+    from asvsim.cli import recording
     from asvsim.planning.examples import add_arguments as add_planning_arguments
 
     add_planning_arguments(p)
+    recording.add_arguments(p)
     p.set_defaults(func=run)
 
 
@@ -69,10 +76,14 @@ def _simulator(args: argparse.Namespace) -> Simulator:
 
 def run(args: argparse.Namespace) -> int:
     """Run the scenario; returns the exit status."""
+    from asvsim.cli import recording
+
+    if recording.wanted(args):
+        recording.check_arguments(args)
     if args.scenario in PLANNING_EXAMPLES:
         from asvsim.planning.examples import run_example
 
-        return run_example(args)
+        return run_example(args, recorder=lambda sim, path: recording.make_recorder(sim, args, waypoints_n=path))
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise ValueError(f"--duration: must be > 0 s, got {args.duration}")
     if not (math.isfinite(args.sample) and args.sample > 0):
@@ -92,13 +103,25 @@ def run(args: argparse.Namespace) -> int:
                          int(info.has_collided), info.object_name])  # fmt: skip
 
     sample()
+    rec = recording.make_recorder(sim, args)
     t0 = time.perf_counter()
     done = 0
-    while done < total:
-        k = min(every, total - done)
-        sim.step(k)
-        done += k
-        sample()
+    try:
+        if rec is not None:
+            rec.capture()
+        while done < total:
+            k = min(every - done % every, total - done)
+            if rec is not None:
+                k = min(k, rec.steps_to_next_frame())
+            sim.step(k)
+            done += k
+            if done % every == 0 or done == total:
+                sample()
+            if rec is not None:
+                rec.capture()
+    finally:
+        if rec is not None:
+            rec.close()
     wall = time.perf_counter() - t0
     if args.out:
         with open(args.out, "w", newline="", encoding="utf-8") as fh:

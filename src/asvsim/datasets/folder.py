@@ -132,8 +132,10 @@ def remove_own_temporaries(root: str | os.PathLike) -> int:
 
 
 def remove_frames_from(root: str | os.PathLike, first: int) -> int:
-    """Delete the frame files of frames `first, first + 1, ...` (a dataset resumed with fewer
-    frames); returns how many files were removed."""
+    """Delete the frame files of frames `first, first + 1, ...`; returns how many were removed.
+
+    Used when a dataset is resumed with fewer frames.
+    """
     out = Path(root)
     n = 0
     for d in FRAME_DIRS:

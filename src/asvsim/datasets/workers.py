@@ -45,8 +45,10 @@ def todo_chunks(done: Callable[[int], bool], frames: int, chunk: int) -> Iterato
 
 
 def _init_local_worker() -> None:
-    """One rasteriser thread per worker process (Mesa llvmpipe), unless the user set it: the
-    processes already use the cores. The images do not depend on the thread count."""
+    """One rasteriser thread per worker process (Mesa llvmpipe), unless the user set it.
+
+    The processes already use the cores. The images do not depend on the thread count.
+    """
     os.environ.setdefault("LP_NUM_THREADS", "1")
 
 

@@ -16,6 +16,7 @@ import argparse
 import csv
 import json
 import math
+from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
@@ -82,13 +83,27 @@ def write_csv(run: ChannelRun, path: str) -> None:
                         f"{run.errors.cross_track_m[i]:.6f}", f"{run.errors.heading_error_rad[i]:.6f}"])  # fmt: skip
 
 
-def run_example(args: argparse.Namespace) -> int:
+def run_example(args: argparse.Namespace, recorder: Callable[[Any, np.ndarray], Any] | None = None) -> int:
     """Run ``args.scenario`` (a key of :data:`EXAMPLES`) and print the summary.
 
+    `recorder(sim, waypoints_n)` may make a recorder (an object with ``capture(plan_n=...)`` and
+    ``close()``, e.g. `asvsim.viz.recorder.RunRecorder`) that sees every step of the run.
     Returns the exit status: 0 on success, 1 when the vessel collided or missed waypoints.
     """
     cfg = config_from_args(args)
-    run = run_channel(cfg)
+    made: list[Any] = []
+
+    def on_step(sim: Any, plan_n: np.ndarray | None, path: np.ndarray) -> None:
+        if not made:
+            made.append(recorder(sim, path) if recorder is not None else None)
+        if made[0] is not None:
+            made[0].capture(plan_n=plan_n)
+
+    try:
+        run = run_channel(cfg, on_step=on_step if recorder is not None else None)
+    finally:
+        if made and made[0] is not None:
+            made[0].close()
     out_dir = args.out_dir or f"runs/{args.scenario}"
     summary = write_outputs(run, out_dir, plots=not args.no_plots)
     if getattr(args, "out", None):

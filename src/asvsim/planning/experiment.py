@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -199,8 +200,21 @@ def _outline_map(outline: np.ndarray, eta_n: np.ndarray, range_m: float) -> Obst
     return ObstacleMap.from_points(near, 0.5, bounds_n=bounds)
 
 
-def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenario | None = None) -> ChannelRun:
-    """Run the channel experiment closed loop in the :class:`asvsim.sim.Simulator`; see the module doc."""
+#: Called after every physics step of `run_channel` with the simulator, the planner's chosen
+#: trajectory (K, 2) world NED (x, y) metres (None before the first plan) and the waypoints (W, 2).
+StepHook = Callable[[Any, "np.ndarray | None", np.ndarray], None]
+
+
+def run_channel(
+    config: ChannelRunConfig | None = None,
+    scenario: ChannelScenario | None = None,
+    *,
+    on_step: StepHook | None = None,
+) -> ChannelRun:
+    """Run the channel experiment closed loop in the :class:`asvsim.sim.Simulator`; see the module doc.
+
+    `on_step` (for recordings) sees the simulator after every step; it must not change it.
+    """
     from asvsim.sim import Simulator
     from asvsim.sim.scenario import VesselSpec
 
@@ -245,6 +259,7 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
     plan_candidates: list[int] = []
     collision_times: list[float] = []
     in_contact = False
+    plan_xy: np.ndarray | None = None
     snapshot: dict[str, Any] = {}
     n_steps = int(math.ceil(cfg.max_time_s / cfg.dt_s))
     for _ in range(n_steps + 1):
@@ -280,6 +295,7 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
                 res = plan(eta, float(nu[0]), float(nu[2]), goal, om, cfg.dwa, predictor=predictor)
                 n_candidates = res.n_candidates
             command = (res.speed_mps, res.yaw_rate_rad_s)
+            plan_xy = np.asarray(res.trajectory_n)[:, :2]
             plan_ms.append(1e3 * (time.perf_counter() - t0))
             plan_candidates.append(n_candidates)
             next_plan += cfg.plan_period_s
@@ -293,6 +309,8 @@ def run_channel(config: ChannelRunConfig | None = None, scenario: ChannelScenari
         thrust, angle = ctrl.command(x, command[0], command[1], cfg.dt_s)
         sim.set_controls(name, thrust[0], angle[0])
         sim.step(1)
+        if on_step is not None:
+            on_step(sim, plan_xy, path)
         contact = sim.collision_info(name, clear=True).has_collided
         if contact and not in_contact:
             collision_times.append(sim.time_s)

@@ -1,5 +1,6 @@
-"""Plain-JSON forms of a scene's map and of `FrameInputs`, stored in recordings so that
-`asvsim replay` can draw a recording again without the simulator.
+"""Plain-JSON forms of a scene's map and of `FrameInputs`, stored in recordings.
+
+`asvsim replay` draws a recording again from them, without the simulator.
 
 Arrays become nested lists of floats (metres, rad, world NED); images are not stored here (the
 recordings keep them in their own image channels).

@@ -1,5 +1,4 @@
-"""The composite picture of one frame: the map with the HUD on the left; camera, a detail map
-around the ego and the radar PPI on the right.
+"""The composite picture of one frame: map and HUD, camera, detail map and radar PPI.
 
 Layout for a W x H picture: the map is an H x H square at the left with the HUD (time, speed over
 ground, heading, commands) in its top-left corner. When the remaining column is at least 160 px

@@ -103,7 +103,7 @@ class McapSink:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._t0 = float(t0_s)
         self._ctx = foxglove.Context()
-        self._writer = foxglove.open_mcap(self.path, allow_overwrite=overwrite, context=self._ctx)
+        self._writer: Any = foxglove.open_mcap(self.path, allow_overwrite=overwrite, context=self._ctx)
         self._ch = ch
         self._fg = foxglove
         self._channels: dict[str, Any] = {}
@@ -143,8 +143,10 @@ class McapSink:
         return m.Pose(position=m.Vector3(x=x, y=y, z=z), orientation=self._yaw(psi))
 
     def _prism(self, o: SceneObject, colour: palette.RGB, t_s: float, convex: bool = False) -> Any:
-        """A scene entity: the object's footprint extruded over its z range, as a triangle list
-        (`convex`: a fan triangulation, for hulls; else a constrained Delaunay one)."""
+        """A scene entity: the object's footprint extruded over its z range, as a triangle list.
+
+        `convex`: a fan triangulation, for hulls; else a constrained Delaunay one.
+        """
         m = self._fg.messages
         z_top, z_bottom = float(o.z_top), float(o.z_bottom)
         if not z_top < z_bottom:

@@ -1,5 +1,6 @@
-"""Recording a simulated run: `RunRecorder` samples a `Simulator` at a fixed simulated rate and
-hands each sample (`Capture`) to its sinks: a video (`VideoSink`), an MCAP file
+"""Recording a simulated run: `RunRecorder` samples a `Simulator` and feeds its sinks.
+
+Each sample (`Capture`) goes to every sink: a video (`VideoSink`), an MCAP file
 (`asvsim.viz.mcap_sink.McapSink`), a Rerun recording (`asvsim.viz.rerun_sink.RerunSink`).
 
     rec = RunRecorder(sim, [VideoSink(sim.scene, "out/run.mp4", fps=10)], rate_hz=10)
@@ -57,8 +58,11 @@ class Capture:
 
 
 class NewData:
-    """Remembers which sensor data objects a sink has already recorded (a sensor keeps its last
-    data between updates, so each scan is recorded once, with the first sample after it)."""
+    """Remembers which sensor data objects a sink has already recorded.
+
+    A sensor keeps its last data between updates, so each scan is recorded once, with the first
+    sample after it.
+    """
 
     def __init__(self) -> None:
         self._last: dict[str, Any] = {}
@@ -185,8 +189,9 @@ class RunRecorder:
 
 
 class VideoSink:
-    """Draws each capture's composite into an MP4 (plays at `fps`: real time when it equals the
-    recorder's rate).
+    """Draws each capture's composite into an MP4.
+
+    The video plays at `fps`: real time when that equals the recorder's rate.
 
     Args:
         scene: the world.
@@ -227,7 +232,7 @@ class VideoSink:
 
 
 class SimVideoRecorder(RunRecorder):
-    """A `RunRecorder` with one `VideoSink`: the composite of `sim` every 1 / fps simulated seconds.
+    """A `RunRecorder` with one `VideoSink`: the composite of `sim` every 1 / fps simulated s.
 
     Args:
         sim: the simulator (read only).

@@ -1,5 +1,6 @@
-"""Playing a recording back: the frames of an MCAP file made by `McapSink`, drawn again by the
-compositor into a video (`asvsim replay FILE.mcap --video out.mp4`).
+"""Playing a recording back: an MCAP file made by `McapSink`, drawn again into a video.
+
+`asvsim replay FILE.mcap --video out.mp4` uses it.
 
 The map comes from the `/asvsim/scene` message and each frame from `/asvsim/frame`; the radar
 panel shows the latest `/<ego>/radar` image at or before the frame's time.

@@ -1,5 +1,7 @@
-"""Recording runs for the Rerun viewer (`rerun-sdk`): save an `.rrd`, spawn the viewer, or serve
-it (gRPC on 127.0.0.1 plus the web viewer) for headless machines.
+"""Recording runs for the Rerun viewer (`rerun-sdk`): save, spawn or serve.
+
+Save an `.rrd`, spawn the viewer, or serve it (gRPC on 127.0.0.1 plus the web viewer) for
+headless machines.
 
 Everything is logged on the `sim_time` timeline (simulation seconds). Entity paths:
 

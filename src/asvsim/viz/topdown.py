@@ -1,5 +1,7 @@
-"""The top-down map: water, shores, quays, buildings, bridges and buoys, with the vessels, the
-ego's trail, heading and velocity, waypoints, the planner's trajectory and the LiDAR returns.
+"""The top-down map of a scene with the vessels and the ego's overlays.
+
+Water, shores, quays, buildings, bridges and buoys, with the vessels, the ego's trail, heading and
+velocity, waypoints, the planner's trajectory and the LiDAR returns.
 
 North is up and east is right (world NED x up, y right). The static part is drawn once per view
 and reused; each frame only adds what moves. Two views: `"scene"` fits the whole world in the

@@ -1,5 +1,6 @@
-"""Writing pictures as an MP4 video (H.264 through PyAV: the encoder ships inside the wheel, no
-system ffmpeg) and, on request, as numbered PNG files.
+"""Writing pictures as an MP4 video and, on request, as numbered PNG files.
+
+H.264 through PyAV: the encoder ships inside the wheel, no system ffmpeg.
 
 The encoder runs on one thread so that a recorded run costs one core, and its output is the same
 for the same pictures.
@@ -12,6 +13,7 @@ import os
 from fractions import Fraction
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 import numpy as np
 
@@ -65,7 +67,7 @@ class VideoWriter:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         if self.png_dir is not None:
             self.png_dir.mkdir(parents=True, exist_ok=True)
-        self._container = av.open(str(self.path), mode="w", format="mp4")
+        self._container: Any = av.open(str(self.path), mode="w", format="mp4")
         rate = Fraction(self.fps).limit_denominator(1001)
         self._stream = self._container.add_stream("libx264", rate=rate, options=dict(X264_OPTIONS))
         self._stream.width, self._stream.height = self.width, self.height
