@@ -6,12 +6,14 @@ One pass through what asvsim does, everything written under --out:
    10/10): `trials.json` and `VESSEL_{speed,turning_circle,zigzag}.png`;
 2. a procedurally generated port channel (seed 3, 20 segments): `pcg_port.png`, `pcg_port.json`;
 3. the paper's channel experiment: DWA on the radar obstacle map, MilliAmpere, 11 waypoints, in
-   the Simulator: `channel_dwa/` (trajectory, radar image, cross-track/heading errors, summary);
+   the Simulator: `channel_dwa/` (trajectory, radar image, cross-track/heading errors, summary,
+   and the run as `channel_dwa.mp4`, `channel_dwa.mcap` (Foxglove) and `channel_dwa.rrd` (Rerun));
 4. a small labelled camera dataset in the port (RGB / depth / segmentation, COCO + YOLO labels,
    LiDAR, radar): `dataset/` (skipped with a note when no OpenGL 3.3 context can be made);
 5. the shipped RL checkpoints on 5 held-out port worlds (2 episodes each): `rl_eval.json`.
 
-`summary.json` gathers the headline numbers of each part and the wall time it took.
+`summary.json` gathers the headline numbers of each part and the wall time it took; `index.html`
+shows every picture and plays every video (open it from the file system).
 """
 
 from __future__ import annotations
@@ -72,11 +74,58 @@ def _pcg(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     return {"hash": info["hash"], "length_m": info["length_m"]}
 
 
+#: The demo's recordings sample the run this often (per simulated second); the video plays
+#: DEMO_VIDEO_SPEEDUP times faster than real time.
+DEMO_RECORD_HZ = 2.0
+DEMO_VIDEO_SPEEDUP = 10.0
+
+
+def _channel_recorder(out: Path) -> Callable[[Any, Any], Any]:
+    """A factory of the channel run's recorder: MP4, MCAP and Rerun .rrd under out/channel_dwa/."""
+
+    def make(sim: Any, path: Any) -> Any:
+        from asvsim.viz.mcap_sink import McapSink
+        from asvsim.viz.recorder import RunRecorder, VideoSink
+
+        folder = out / "channel_dwa"
+        folder.mkdir(parents=True, exist_ok=True)
+        for name in ("channel_dwa.mp4", "channel_dwa.mcap", "channel_dwa.rrd"):
+            (folder / name).unlink(missing_ok=True)  # the demo's own outputs of an earlier run
+        ego = sim.vessel_names[0]
+        sinks: list[Any] = [
+            VideoSink(sim.scene, folder / "channel_dwa.mp4", fps=DEMO_RECORD_HZ * DEMO_VIDEO_SPEEDUP,
+                      size=(1280, 720), detail_span_m=max(40.0, 20.0 * float(sim.vessel_params(ego).length_m))),
+            McapSink(sim.scene, folder / "channel_dwa.mcap", t0_s=float(sim.time_s)),
+        ]  # fmt: skip
+        try:
+            from asvsim.viz.rerun_sink import RerunSink
+
+            sinks.append(RerunSink(sim.scene, save_path=folder / "channel_dwa.rrd", recording_id="asvsim-demo"))
+        except ValueError as exc:  # the viz extra (Rerun SDK) is not installed: say so, go on
+            print(f"  no .rrd: {exc}")
+        return RunRecorder(sim, sinks, ego=ego, rate_hz=DEMO_RECORD_HZ, waypoints_n=path)
+
+    return make
+
+
 def _channel_dwa(out: Path, mode: PhysicsMode) -> dict[str, Any]:
     from asvsim.planning.experiment import ChannelRunConfig, run_channel
     from asvsim.planning.outputs import write_outputs
 
-    summary = write_outputs(run_channel(ChannelRunConfig()), out / "channel_dwa")
+    make = _channel_recorder(out)
+    made: list[Any] = []
+
+    def on_step(sim: Any, plan_n: Any, path: Any) -> None:
+        if not made:
+            made.append(make(sim, path))
+        made[0].capture(plan_n=plan_n)
+
+    try:
+        run = run_channel(ChannelRunConfig(), on_step=on_step)
+    finally:
+        for rec in made:
+            rec.close()
+    summary = write_outputs(run, out / "channel_dwa")
     print(
         f"  {summary['waypoints_reached']}/{summary['waypoints']} waypoints, {summary['collisions']} collisions, "
         f"cross-track max {summary['max_cross_track_m']:.2f} m, median plan {summary['median_plan_ms']:.2f} ms"
@@ -143,15 +192,23 @@ def _demo(args: argparse.Namespace) -> int:
         raise ValueError(f"--parts: unknown part(s) {', '.join(unknown)}; allowed: {', '.join(PARTS)}")
     summary: dict[str, Any] = {"mode": args.mode}
     start = time.perf_counter()
-    for i, name in enumerate(parts, 1):
-        title, fn = PARTS[name]
-        print(f"[{i}/{len(parts)}] {title}")
-        t0 = time.perf_counter()
-        summary[name] = fn(out, args.mode)
-        summary[name]["wall_s"] = round(time.perf_counter() - t0, 2)
+    from asvsim.viz.progress import progress_bar
+
+    with progress_bar(len(parts), desc="demo", unit="part", quiet=args.quiet) as bar:
+        for i, name in enumerate(parts, 1):
+            title, fn = PARTS[name]
+            print(f"[{i}/{len(parts)}] {title}")
+            t0 = time.perf_counter()
+            summary[name] = fn(out, args.mode)
+            summary[name]["wall_s"] = round(time.perf_counter() - t0, 2)
+            bar.update(1)
     summary["wall_time_s"] = round(time.perf_counter() - start, 2)
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    from asvsim.viz.index import write_index
+
+    index = write_index(out, "asvsim demo")
     print(f"wrote {out}/summary.json in {summary['wall_time_s']} s")
+    print(f"open {index.resolve()} in a browser to see every picture and video")
     return 0
 
 
@@ -166,4 +223,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--out", default="out", help="output folder (default out/)")
     parser.add_argument("--mode", choices=("paper", "asvsim"), default="paper", help="physics mode of the trials")
     parser.add_argument("--parts", default=None, help=f"comma-separated subset of: {', '.join(PARTS)}")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
     parser.set_defaults(func=_demo)

@@ -46,17 +46,10 @@ def run(args: argparse.Namespace) -> int:
     size = parse_size(args.size)
     check_fps(args.fps)
     check_writable(args.video)
+    from asvsim.viz.progress import progress_bar
     from asvsim.viz.replay import replay_to_video
 
-    bar = None
-    if not args.quiet and sys.stderr.isatty():
-        from tqdm import tqdm
-
-        bar = tqdm(unit="frame", desc="replay")
-    try:
-        n = replay_to_video(path, args.video, fps=args.fps, size=size, progress=None if bar is None else bar.update)
-    finally:
-        if bar is not None:
-            bar.close()
+    with progress_bar(desc="replay", unit="frame", quiet=args.quiet) as bar:
+        n = replay_to_video(path, args.video, fps=args.fps, size=size, progress=bar.update)
     print(f"replay: {n} frames -> {args.video}")
     return 0

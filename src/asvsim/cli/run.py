@@ -51,6 +51,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--sample", type=float, default=1.0, help="trajectory sample period, s (default 1)")
     p.add_argument("--out", metavar="FILE.csv", help="write the trajectory CSV here")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--settings", metavar="SETTINGS.json", help="AirSim settings.json for vessels and sensors")
     from asvsim.cli import recording
     from asvsim.planning.examples import add_arguments as add_planning_arguments
@@ -106,6 +107,9 @@ def run(args: argparse.Namespace) -> int:
     rec = recording.make_recorder(sim, args)
     t0 = time.perf_counter()
     done = 0
+    from asvsim.viz.progress import progress_bar
+
+    bar = progress_bar(total * sim.physics_dt, desc=str(args.scenario), unit="sim-s", quiet=args.quiet)
     try:
         if rec is not None:
             rec.capture()
@@ -115,11 +119,13 @@ def run(args: argparse.Namespace) -> int:
                 k = min(k, rec.steps_to_next_frame())
             sim.step(k)
             done += k
+            bar.update(k * sim.physics_dt)
             if done % every == 0 or done == total:
                 sample()
             if rec is not None:
                 rec.capture()
     finally:
+        bar.close()
         if rec is not None:
             rec.close()
     wall = time.perf_counter() - t0

@@ -661,7 +661,7 @@ def generate_dataset(
         workers: local processes (1 to 256) when `ray_address` is None.
         ray_address: run the frame chunks as Ray tasks on this cluster ("local" starts one here).
         chunk: frames per task.
-        progress_bar: show a tqdm bar on stderr.
+        progress_bar: show a progress bar on stderr (only on a terminal, never in CI logs).
     """
     if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_WORKERS:
         raise ValueError(f"dataset workers must be an integer in [1, {MAX_WORKERS}], got {workers!r}")
@@ -689,16 +689,10 @@ def generate_dataset(
     atomic_write_json(cfg_path, cfg.to_json())
     cfg_json = json.dumps(cfg.to_json(), sort_keys=True)
     done = count_done(out, cfg.frames)
-    bar = None
-    if progress_bar:
-        from tqdm import tqdm
+    from asvsim.viz.progress import progress_bar as make_bar
 
-        bar = tqdm(total=cfg.frames, initial=done, unit="frame", desc="dataset")
-
-    def progress(n: int) -> None:
-        if bar is not None:
-            bar.update(n)
-
+    bar = make_bar(cfg.frames, desc="dataset", unit="frame", initial=done, quiet=not progress_bar)
+    progress = bar.update
     try:
         if done < cfg.frames:
             chunks = todo_chunks(lambda k: frame_done(out, k), cfg.frames, chunk)
@@ -707,8 +701,7 @@ def generate_dataset(
             else:
                 run_local(make_frames, cfg_json, str(out), chunks, workers, progress)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return merge_dataset(cfg, out)
 
 

@@ -436,8 +436,11 @@ def evaluate(
     worlds: int = 25,
     episodes: int = 10,
     seed: int = 0,
+    quiet: bool = False,
 ) -> dict[str, Any]:
     """Success / collision / timeout rates of `policy` (batched obs -> actions) on held-out worlds.
+
+    A progress bar counts the episodes on a terminal (not with `quiet`, in pipes or in CI).
 
     World k is the PCG seed `EVAL_SEED_BASE + k` (never drawn in training); each world runs
     `episodes` episodes with fresh obstacles (sub-env k seeded with seed + k).
@@ -455,6 +458,9 @@ def evaluate(
     lengths: list[int] = []
     t0 = time.time()
     steps = 0
+    from asvsim.viz.progress import progress_bar
+
+    bar = progress_bar(worlds * episodes, desc="eval", unit="episode", quiet=quiet)
     while np.any(done_count < episodes):
         obs, r, term, trunc, info = venv.step(policy(obs))
         steps += 1
@@ -467,7 +473,9 @@ def evaluate(
                 returns.append(float(ret[i]))
                 lengths.append(int(fin["steps"]))
                 done_count[i] += 1
+                bar.update(1)
             ret[i] = 0.0
+    bar.close()
     total_eps = worlds * episodes
     return {
         "env_id": env_id, "worlds": worlds, "episodes_per_world": episodes, "episodes": total_eps,

@@ -1,7 +1,8 @@
 """The composite picture of one frame: map and HUD, camera, detail map and radar PPI.
 
-Layout for a W x H picture: the map is an H x H square at the left with the HUD (time, speed over
-ground, heading, commands) in its top-left corner. When the remaining column is at least 160 px
+Layout for a W x H picture: the map is an H x H square at the left. The HUD (time, speed over
+ground, heading, commands) goes into the right-hand column where the panels leave room for it,
+else into the map's top-left corner. When the remaining column is at least 160 px
 wide it holds the camera image (top, when there is one) and, below it, a detail map that follows
 the ego (`detail_span_m` wide) and the radar PPI (when there is one), side by side or stacked,
 whichever makes them larger. Narrower pictures are the map and the HUD alone.
@@ -70,19 +71,24 @@ class Compositor:
         canvas[:] = palette.PANEL
         side = self.map.size_px
         main = self.map.render_image(frame)
-        self._draw_hud(main, frame)
-        canvas[:side, :side] = np.asarray(main)
-        if self.column < MIN_COLUMN_PX:
-            return canvas
         x0, y = side, 0
-        if frame.camera_rgb is not None:
+        if self.column >= MIN_COLUMN_PX and frame.camera_rgb is not None:
             cam_h = min(self.height // 2, int(self.column * 0.75))
             canvas[:cam_h, x0:] = np.asarray(fit(frame.camera_rgb, self.column, cam_h))
             y = cam_h
         rest = self.height - y
         n = 2 if frame.radar_image is not None else 1
         beside, stacked = min(rest, self.column // n), min(self.column, rest // n)
-        p = max(beside, stacked)
+        p = max(beside, stacked) if self.column >= MIN_COLUMN_PX else 0
+        used = p * n if (n == 2 and beside >= stacked) else p
+        hud_in_column = self.column >= MIN_COLUMN_PX and self.column - used >= MIN_COLUMN_PX
+        if hud_in_column:
+            hud = Image.new("RGB", (self.column - used, rest), palette.PANEL)
+            self._draw_hud(hud, frame)
+            canvas[y:, x0 + used :] = np.asarray(hud)
+        else:
+            self._draw_hud(main, frame)
+        canvas[:side, :side] = np.asarray(main)
         if p >= 32:
             detail = self._detail_map(p).render_image(frame)
             label = f"{self.detail_span_m:.0f} m around {frame.ego_name}"
@@ -96,9 +102,12 @@ class Compositor:
     @staticmethod
     def _draw_hud(canvas: Image.Image, frame: FrameInputs) -> None:
         lines = hud_lines(frame)
-        f = font(15)
         draw = ImageDraw.Draw(canvas)
+        f = font(15)
         width = 12 + max(int(draw.textlength(line, font=f)) for line in lines)
+        if width > canvas.width:  # a narrow column: a smaller font
+            f = font(12)
+            width = 12 + max(int(draw.textlength(line, font=f)) for line in lines)
         draw.rectangle([0, 0, width, 10 + 20 * len(lines)], fill=palette.PANEL)
         for k, line in enumerate(lines):
             colour = (255, 80, 80) if line == "COLLISION" else palette.TEXT
