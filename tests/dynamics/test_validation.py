@@ -40,9 +40,9 @@ def test_reverse_thrust_only_where_allowed() -> None:
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [
-    ({"current_speed": -1.0}, "current_speed must be >= 0"),
+    ({"current_speed": -1.0}, r"current_speed must be in \[0, 10\] m/s"),
     ({"wind_dir": math.nan}, "wind_dir must be finite"),
-    ({"depth": 0.0}, "depth must be > 0"),
+    ({"depth": 0.0}, r"depth must be in \(0, "),
 ])
 def test_bad_disturbances(kwargs, match) -> None:
     with pytest.raises(ValueError, match=match):

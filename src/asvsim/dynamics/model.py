@@ -32,6 +32,7 @@ import numpy as np
 
 from . import fossen as _fossen
 from .integrators import INTEGRATORS, MODEL_FOSSEN, MODEL_MARINER, derivatives_batch, integrate_batch
+from .limits import MAX_CURRENT_SPEED_MPS, MAX_DEPTH_M, MAX_WIND_FORCE_N, MAX_WIND_SPEED_MPS, check_array_range
 from .mariner import MAX_RUDDER_RAD, RHO_WATER
 from .params import DAMPING_FIELDS, MARINER_FIELDS, VesselParams
 from .shallow_water import MAX_DRAFT_DEPTH_RATIO, blockage_factor, shallow_exponent
@@ -67,12 +68,12 @@ class Disturbances:
             value = np.asarray(getattr(self, name), dtype=float)
             if not np.all(np.isfinite(value)):
                 raise ValueError(f"{name} must be finite, got {getattr(self, name)!r}")
-        for name in ("current_speed", "wind_speed"):
-            if np.any(np.asarray(getattr(self, name)) < 0):
-                raise ValueError(f"{name} must be >= 0 m/s, got {getattr(self, name)!r}")
+        check_array_range("current_speed", self.current_speed, 0.0, MAX_CURRENT_SPEED_MPS, "m/s")
+        check_array_range("wind_speed", self.wind_speed, 0.0, MAX_WIND_SPEED_MPS, "m/s")
+        check_array_range("wind_force", self.wind_force, -MAX_WIND_FORCE_N, MAX_WIND_FORCE_N, "N")
         depth = np.asarray(self.depth, dtype=float)
-        if np.any(np.isnan(depth)) or np.any(depth <= 0):
-            raise ValueError(f"depth must be > 0 m (inf for deep water), got {self.depth!r}")
+        if np.any(np.isnan(depth)) or np.any(depth <= 0) or np.any((depth > MAX_DEPTH_M) & np.isfinite(depth)):
+            raise ValueError(f"depth must be in (0, {MAX_DEPTH_M:g}] m (inf for deep water), got {self.depth!r}")
         # freeze array fields (read-only copies) so that a Disturbances value never changes after
         # construction; VesselDynamics relies on that to reuse its packed form
         for name in ("current_speed", "current_dir", "wind_speed", "wind_dir", "wind_force", "wind_force_dir",

@@ -17,8 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from asvsim.dynamics import CALM, Disturbances, PhysicsMode, VesselDynamics
+from asvsim.dynamics.limits import check_duration, check_finite_state, check_range
 from asvsim.dynamics.params import VesselParams
 from asvsim.vessels import get_vessel
+from asvsim.viz.progress import progress_bar
 
 
 def default_dt(params: VesselParams) -> float:
@@ -41,11 +43,17 @@ def make_dynamics(vessel: str, mode: PhysicsMode, integrator: str = "rk4") -> Ve
     return VesselDynamics(get_vessel(vessel), mode=mode, integrator=integrator)
 
 
+#: Shortest trial step, s (a smaller one only burns time: 1e-9 s would never finish).
+MIN_TRIAL_DT_S = 1.0e-4
+#: Most physics steps one trial may take (about 15 min of one core).
+MAX_TRIAL_STEPS = 1.0e8
+#: Most points a trial track keeps: longer runs record less often (memory stays bounded).
+MAX_TRACK_POINTS = 100_000
+
+
 def check_dt(dt: float) -> float:
-    """Validate the --dt flag."""
-    if not (math.isfinite(dt) and 0 < dt <= 1.0):
-        raise ValueError(f"dt must be in (0, 1] s, got {dt!r}")
-    return float(dt)
+    """Validate the --dt flag: a step in [1e-4, 1] s."""
+    return check_range("dt", dt, MIN_TRIAL_DT_S, 1.0, "s")
 
 
 def speed_over_water(dyn: VesselDynamics, x: np.ndarray) -> np.ndarray:
@@ -104,18 +112,28 @@ def run(dyn: VesselDynamics, x0: np.ndarray, duration_s: float, dt: float, comma
     `commands(t) -> (thrust (K,), angle (K,))` is read at each recording interval (so command changes
     take effect on that grid).
     """
+    check_duration(duration_s)
+    if duration_s / dt > MAX_TRIAL_STEPS:
+        raise ValueError(
+            f"duration / dt = {duration_s / dt:.3g} steps exceeds {MAX_TRIAL_STEPS:.0e}; "
+            "use a longer dt or a shorter run"
+        )
+    record_every_s = max(record_every_s, duration_s / MAX_TRACK_POINTS)
     n_rec = max(1, int(round(record_every_s / dt)))
     rec_dt = n_rec * dt
     n_chunks = int(math.ceil(duration_s / rec_dt - 1e-9))
     x = x0.copy()
     t = 0.0
     ts, etas, nus, speeds = [0.0], [x[0, :3].copy()], [x[0, 3:6].copy()], [speed_over_water(dyn, x)[0]]
-    for _ in range(n_chunks):
-        thrust, angle = commands(t, x)
-        x = dyn.step(x, np.asarray(thrust)[None], np.asarray(angle)[None], env, dt=dt, t=t, nsteps=n_rec)
-        t += rec_dt
-        ts.append(t)
-        etas.append(x[0, :3].copy())
-        nus.append(x[0, 3:6].copy())
-        speeds.append(speed_over_water(dyn, x)[0])
+    with progress_bar(duration_s, desc=f"trial {dyn.params.name}", unit="sim-s") as bar:
+        for _ in range(n_chunks):
+            thrust, angle = commands(t, x)
+            x = dyn.step(x, np.asarray(thrust)[None], np.asarray(angle)[None], env, dt=dt, t=t, nsteps=n_rec)
+            t += rec_dt
+            check_finite_state(x, t, dyn.params.display_name)
+            ts.append(t)
+            etas.append(x[0, :3].copy())
+            nus.append(x[0, 3:6].copy())
+            speeds.append(speed_over_water(dyn, x)[0])
+            bar.update(rec_dt)
     return x, Track(np.array(ts), np.array(etas), np.array(nus), np.array(speeds))

@@ -1,9 +1,11 @@
-"""Video benchmark (`python benchmarks/bench_video.py`): composing and encoding 1280 x 720 frames.
+"""Video and recording benchmark (`python benchmarks/bench_video.py`).
 
-Measures, on one thread, the composite of the port scenario with a LiDAR and a radar attached
-(map, detail map, radar PPI, HUD), the H.264 encoding of those pictures, and both together, in
-frames per second; and the extra wall time a 60 s run recorded at 10 fps costs over the same run
-without a video.
+Measures, on one thread:
+
+* composing the 1280 x 720 composite of the port scenario with a LiDAR and a radar attached (map,
+  detail map, radar PPI, HUD), H.264-encoding those pictures, and both together, in frames/s;
+* a 60 s run of the same scenario without recording and with each recording at 10 Hz (MP4 video,
+  MCAP, Rerun .rrd), in wall seconds; runs are interleaved and each repeated, the fastest counts.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import os
 import tempfile
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -31,53 +34,82 @@ def _port_sim() -> Any:
     return sim
 
 
-def run_benchmark(frames: int = 120, size: tuple[int, int] = (1280, 720), run_s: float = 60.0) -> dict[str, Any]:
-    """The benchmark's numbers (frames per second; seconds for the 60 s run)."""
+def _timed_run(run_s: float, make_sinks: Callable[[Any], list[Any]] | None, rate_hz: float = 10.0) -> float:
+    """Wall seconds of a `run_s` port run, recorded into `make_sinks(sim)` (None: not recorded)."""
+    from asvsim.viz.recorder import RunRecorder
+
+    sim = _port_sim()
+    t0 = time.perf_counter()
+    if make_sinks is None:
+        sim.run_for(run_s)
+        return time.perf_counter() - t0
+    rec = RunRecorder(sim, make_sinks(sim), rate_hz=rate_hz)
+    rec.capture()
+    while sim.time_s < run_s - 1e-9:
+        sim.step(rec.steps_to_next_frame())
+        rec.capture()
+    rec.close()
+    return time.perf_counter() - t0
+
+
+def run_benchmark(
+    frames: int = 120, size: tuple[int, int] = (1280, 720), run_s: float = 60.0, repeats: int = 2
+) -> dict[str, Any]:
+    """The benchmark's numbers (frames per second; wall seconds of the 60 s runs)."""
     from asvsim.viz.composite import Compositor
     from asvsim.viz.frame import from_simulator
-    from asvsim.viz.recorder import SimVideoRecorder, sensor_data
+    from asvsim.viz.mcap_sink import McapSink
+    from asvsim.viz.recorder import VideoSink, sensor_data
     from asvsim.viz.video import VideoWriter
 
     sim = _port_sim()
     ego = sim.vessel_names[0]
     comp = Compositor(sim.scene, size, detail_span_m=100.0)
-    pictures, inputs = [], []
+    inputs = []
     for _ in range(frames):
         sim.step(10)
         d = sensor_data(sim, ego)
         inputs.append(from_simulator(sim, ego, lidar=d["lidar"], radar=d["radar"]))
     t0 = time.perf_counter()
-    for f in inputs:
-        pictures.append(comp.compose(f))
+    pictures = [comp.compose(f) for f in inputs]
     compose_s = time.perf_counter() - t0
+    out: dict[str, Any] = {"size": list(size), "frames": frames}
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         with VideoWriter(os.path.join(tmp, "b.mp4"), 10, size) as w:
             for p in pictures:
                 w.write(p)
         encode_s = time.perf_counter() - t0
-        # A 60 s run of the port with LiDAR and radar, without and with a 10 fps video.
-        base = _port_sim()
-        t0 = time.perf_counter()
-        base.run_for(run_s)
-        run_plain_s = time.perf_counter() - t0
-        rec_sim = _port_sim()
-        t0 = time.perf_counter()
-        rec = SimVideoRecorder(rec_sim, os.path.join(tmp, "run.mp4"), fps=10, size=size)
-        rec.capture()
-        while rec_sim.time_s < run_s - 1e-9:
-            rec_sim.step(rec.steps_to_next_frame())
-            rec.capture()
-        rec.close()
-        run_video_s = time.perf_counter() - t0
-    return {
-        "size": list(size),
-        "frames": frames,
-        "compose_fps": round(frames / compose_s, 1),
-        "encode_fps": round(frames / encode_s, 1),
-        "compose_and_encode_fps": round(frames / (compose_s + encode_s), 1),
-        "run_60s_plain_s": round(run_plain_s, 2),
-        "run_60s_with_video_s": round(run_video_s, 2),
-        "video_extra_s": round(run_video_s - run_plain_s, 2),
-        "video_frames": rec.frames,
-    }
+        out |= {
+            "compose_fps": round(frames / compose_s, 1),
+            "encode_fps": round(frames / encode_s, 1),
+            "compose_and_encode_fps": round(frames / (compose_s + encode_s), 1),
+        }
+        k = [0]
+
+        def fresh(name: str) -> str:
+            k[0] += 1
+            return os.path.join(tmp, f"{k[0]}_{name}")
+
+        sinks: dict[str, Callable[[Any], list[Any]] | None] = {
+            "plain": None,
+            "video": lambda s: [VideoSink(s.scene, fresh("v.mp4"), fps=10, size=size, detail_span_m=100.0)],
+            "mcap": lambda s: [McapSink(s.scene, fresh("r.mcap"))],
+        }
+        try:
+            from asvsim.viz.rerun_sink import RerunSink
+
+            sinks["rrd"] = lambda s: [RerunSink(s.scene, save_path=fresh("r.rrd"))]
+        except ImportError:
+            pass
+        best = {name: float("inf") for name in sinks}
+        for _ in range(repeats):
+            for name, make in sinks.items():
+                best[name] = min(best[name], _timed_run(run_s, make))
+    plain = best.pop("plain")
+    out["run_s"] = run_s
+    out["run_plain_wall_s"] = round(plain, 2)
+    for name, wall in best.items():
+        out[f"run_{name}_wall_s"] = round(wall, 2)
+        out[f"run_{name}_overhead"] = round(wall / plain - 1.0, 3)
+    return out
