@@ -1,6 +1,7 @@
 # asvsim: two commands for a newcomer: `make run` and `make test`.
-# Needs python3 (>= 3.11), make and git. Camera rendering needs the EGL/Mesa runtime:
-#   apt-get install -y libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1
+# Needs python3 (>= 3.11), make and git. Camera rendering needs the EGL/Mesa runtime, the viewer's
+# browser test Debian's chromium:
+#   apt-get install -y libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1 chromium
 # (`make apt-deps` installs them when run as root and they are missing.)
 PYTHON ?= python3
 VENV := .venv
@@ -24,11 +25,11 @@ install: apt-deps $(STAMP)
 
 apt-deps:
 	@if [ "$$(id -u)" = "0" ] && command -v apt-get >/dev/null 2>&1; then \
-	  missing=""; for p in libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1; do \
+	  missing=""; for p in libegl1 libegl-mesa0 libgl1 libgl1-mesa-dri libgbm1 chromium; do \
 	    dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	  if [ -n "$$missing" ]; then echo "installing:$$missing"; apt-get update -qq && \
 	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null || \
-	    echo "warning: could not install$$missing (camera rendering needs them)"; fi; \
+	    echo "warning: could not install$$missing (camera rendering and the browser test need them)"; fi; \
 	fi
 
 run: install

@@ -87,3 +87,20 @@ def make_recorder(sim: Any, args: argparse.Namespace, *, ego: str | None = None,
             print(f"rerun web viewer: {sink.web_url}", flush=True)
         sinks.append(sink)
     return RunRecorder(sim, sinks, ego=name, rate_hz=args.fps, waypoints_n=waypoints_n)
+
+
+def keep_serving(recorder: Any) -> None:
+    """With `--rerun-serve`, keep the served viewer up after the run until Ctrl-C (or SIGTERM)."""
+    import time
+
+    urls = [getattr(s, "web_url", None) for s in getattr(recorder, "sinks", [])]
+    urls = [u for u in urls if u]
+    if not urls:
+        return
+    print(f"run finished; serving the recording at {urls[0]} (Ctrl-C to stop)", flush=True)
+    try:
+        while True:
+            time.sleep(3600)
+    except KeyboardInterrupt:
+        pass
+

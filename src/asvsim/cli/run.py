@@ -160,4 +160,6 @@ def run(args: argparse.Namespace) -> int:
             x, y, psi = v["eta_n"]
             hit = f", collided with {v['object']}" if v["collided"] else ""
             print(f"  {n}: x {x:.1f} m, y {y:.1f} m, heading {math.degrees(psi):.1f} deg{hit}")
+    if rec is not None:
+        recording.keep_serving(rec)
     return 0

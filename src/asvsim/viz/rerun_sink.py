@@ -7,6 +7,7 @@ Everything is logged on the `sim_time` timeline (simulation seconds). Entity pat
 
     world                       view coordinates FRD (world NED: x north, y east, z down)
     world/static/<class>        the scene's objects of one semantic class as one mesh (static)
+    world/static/water          the water surface at z = 0 (static)
     world/vessels/<name>        vessel and traffic hulls (meshes at their poses)
     world/<ego>/trail           the ego's trail (line strip)
     world/<ego>/lidar           LiDAR returns, class ids with the class annotation context
@@ -71,11 +72,11 @@ class RerunSink:
             path.parent.mkdir(parents=True, exist_ok=True)
             sinks.append(rr.FileSink(str(path)))
         if serve:
-            server = rr.GrpcServerSink(bind_ip="127.0.0.1", port=int(grpc_port))
+            server = rr.GrpcServerSink(bind_ip="127.0.0.1", port=int(grpc_port) or _free_port())
             sinks.append(server)
             self.uri = server.uri
         if sinks:
-            self.rec.set_sinks(*sinks)
+            self.rec.set_sinks(*sinks, default_blueprint=default_blueprint())
         if spawn:
             self.rec.spawn(connect=True)
         if serve:
@@ -108,10 +109,17 @@ class RerunSink:
                 ),
                 static=True,
             )
-        water = np.asarray(scene.water_n, float)
-        if len(water) >= 3:
-            ring = np.c_[np.vstack([water, water[:1]]), np.zeros(len(water) + 1)]
-            rec.log("world/static/water_outline", rr.LineStrips3D([ring], colors=[palette.WATER]), static=True)
+        water = scene.water_mesh()
+        if len(water.triangles):
+            rec.log(
+                "world/static/water",
+                rr.Mesh3D(
+                    vertex_positions=water.vertices_n.astype(np.float32),
+                    triangle_indices=water.triangles,
+                    albedo_factor=palette.WATER,
+                ),
+                static=True,
+            )
 
     def write(self, capture: Capture) -> None:
         """Log one capture at its simulation time."""
@@ -156,6 +164,25 @@ class RerunSink:
         self.rec.flush()
         if self.uri is None:
             self.rec.disconnect()
+
+
+def default_blueprint() -> Any:
+    """The viewer's layout: the 3-D world large on the left; radar, cameras and plots on the right."""
+    import rerun.blueprint as rrb
+
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="/world", name="world"),
+            rrb.Vertical(
+                rrb.Spatial2DView(origin="/radar", name="radar"),
+                rrb.Spatial2DView(origin="/camera", name="cameras"),
+                rrb.TimeSeriesView(origin="/plots", name="plots"),
+                rrb.TextLogView(origin="/events", name="events"),
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=True,
+    )
 
 
 def _free_port() -> int:
