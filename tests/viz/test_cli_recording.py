@@ -69,3 +69,37 @@ def test_replay_refuses_bad_files(tmp_path: Path):
     ]:
         res = asvsim("replay", *args, cwd=tmp_path)
         assert res.returncode == 2 and message in res.stderr, res.stderr
+
+
+def test_eval_records_one_episode_of_the_shipped_agent(tmp_path: Path):
+    import json
+
+    res = asvsim("eval", "--worlds", "1", "--episodes", "1", "--video", "ep.mp4", "--fps", "2", "--size",
+                 "320x180", "--quiet", cwd=tmp_path)  # fmt: skip
+    assert res.returncode == 0, res.stderr
+    out = json.loads(res.stdout)
+    n, size = frames_of(tmp_path / "ep.mp4")
+    assert size == (320, 180) and n == out["video"]["frames"] >= 10
+    assert out["video"]["success"] == (out["success_rate"] == 1.0)  # the same episode as the evaluation's
+
+
+def test_index_page_links_every_picture_and_video(tmp_path: Path):
+    import re
+
+    import numpy as np
+    from PIL import Image
+
+    from asvsim.viz.index import write_index
+    from asvsim.viz.video import VideoWriter
+
+    (tmp_path / "run").mkdir()
+    Image.fromarray(np.zeros((8, 8, 3), np.uint8)).save(tmp_path / "a.png")
+    Image.fromarray(np.zeros((8, 8, 3), np.uint8)).save(tmp_path / "run" / "b.png")
+    with VideoWriter(tmp_path / "run" / "v.mp4", 5, (64, 64)) as w:
+        w.write(np.zeros((64, 64, 3), np.uint8))
+    (tmp_path / "summary.json").write_text("{}")
+    page = write_index(tmp_path, "t").read_text()
+    links = set(re.findall(r'(?:src|href)="([^"]+)"', page))
+    assert links == {"a.png", "run/b.png", "run/v.mp4", "summary.json"}
+    assert all((tmp_path / rel).is_file() for rel in links)  # relative: opens from the file system
+    assert '<video src="run/v.mp4"' in page and '<img src="a.png"' in page

@@ -10,7 +10,8 @@ One pass through what asvsim does, everything written under --out:
    and the run as `channel_dwa.mp4`, `channel_dwa.mcap` (Foxglove) and `channel_dwa.rrd` (Rerun));
 4. a small labelled camera dataset in the port (RGB / depth / segmentation, COCO + YOLO labels,
    LiDAR, radar): `dataset/` (skipped with a note when no OpenGL 3.3 context can be made);
-5. the shipped RL checkpoints on 5 held-out port worlds (2 episodes each): `rl_eval.json`.
+5. the shipped RL checkpoints on 5 held-out port worlds (2 episodes each): `rl_eval.json`, and
+   one episode of the first agent as `rl_episode.mp4`.
 
 `summary.json` gathers the headline numbers of each part and the wall time it took; `index.html`
 shows every picture and plays every video (open it from the file system).
@@ -169,6 +170,15 @@ def _rl(out: Path, mode: PhysicsMode) -> dict[str, Any]:
         results[ckpt.stem] = res
         print(f"  {ckpt.name} ({res['env_id']}): success {res['success_rate']:.2f}, "
               f"collision {res['collision_rate']:.2f} on 5 held-out worlds x 2 episodes")  # fmt: skip
+    from asvsim.rl.episode_video import record_episode
+    from asvsim.rl.training import checkpoint_policy
+
+    policy, meta = checkpoint_policy(ckpts[0])
+    episode = record_episode(policy, meta["env_id"], out / "rl_episode.mp4", world=0, seed=0)
+    print(f"  {ckpts[0].name}: one episode on held-out world {episode['world_seed']} -> {out / 'rl_episode.mp4'} "
+          f"({'success' if episode['success'] else 'collision' if episode['collision'] else 'timeout'}, "
+          f"{episode['frames']} frames)")  # fmt: skip
+    results[ckpts[0].stem]["video"] = episode
     (out / "rl_eval.json").write_text(json.dumps(results, indent=1))
     keys = ("success_rate", "collision_rate", "timeout_rate")
     return {name: {k: res[k] for k in keys} for name, res in results.items()}

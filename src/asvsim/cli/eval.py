@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Callable
 from pathlib import Path
+
+import numpy as np
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -12,6 +15,17 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.worlds < 1 or args.episodes < 1:
         raise ValueError(f"--worlds and --episodes must be >= 1, got {args.worlds}, {args.episodes}")
+    size = None
+    if args.video:
+        from asvsim.cli.recording import parse_size
+        from asvsim.viz.video import check_fps, check_writable
+
+        try:
+            check_writable(args.video)
+        except ValueError as exc:
+            raise ValueError(f"--video: {exc}") from exc
+        size = parse_size(args.size)
+        check_fps(args.fps)
     if args.expert:
         if args.checkpoint:
             raise ValueError("--expert and --checkpoint: give one of them")
@@ -20,13 +34,28 @@ def _run(args: argparse.Namespace) -> int:
         from asvsim.rl.training import evaluate, variant_of
 
         teacher = GapFollower.for_task(config_for(variant_of(args.env)))
-        res = evaluate(teacher, env_id=args.env, worlds=args.worlds, episodes=args.episodes, seed=args.seed)
+        res = evaluate(teacher, env_id=args.env, worlds=args.worlds, episodes=args.episodes, seed=args.seed,
+                       quiet=args.quiet)  # fmt: skip
         res["policy"] = "GapFollower.for_task (asvsim.rl.expert)"
+        policy: Callable[[np.ndarray], np.ndarray] = teacher
+        env_id = args.env
     else:
+        from asvsim.rl.training import checkpoint_policy
+
+        ckpt = args.checkpoint or default_checkpoint()
         res = evaluate_checkpoint(
-            args.checkpoint or default_checkpoint(), worlds=args.worlds, episodes=args.episodes, seed=args.seed,
+            ckpt, worlds=args.worlds, episodes=args.episodes, seed=args.seed,
             deterministic=not args.stochastic, device=args.device,
         )  # fmt: skip
+        if args.video:
+            policy, meta = checkpoint_policy(ckpt, deterministic=not args.stochastic, device=args.device)
+            env_id = meta["env_id"]
+    if args.video:
+        from asvsim.rl.episode_video import record_episode
+
+        assert size is not None
+        res["video"] = {"path": args.video} | record_episode(policy, env_id, args.video, world=0, seed=args.seed,
+                                                             fps=args.fps, size=size)  # fmt: skip
     if args.curves:
         plot_curves(args.curves, Path(args.curves).with_name("curves.png"))
     text = json.dumps(res, indent=1)
@@ -58,4 +87,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--device", default="cpu", help="torch device")
     p.add_argument("--json", default=None, help="also write the result to this file")
     p.add_argument("--curves", default=None, help="progress.csv of the training run: (re)draw curves.png beside it")
+    p.add_argument("--video", metavar="FILE.mp4", help="also record one episode on the first held-out world")
+    p.add_argument("--fps", type=float, default=10.0, help="video frames per simulated second (default 10)")
+    p.add_argument("--size", default="1280x720", metavar="WxH", help="video size in px (default 1280x720)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)

@@ -489,11 +489,10 @@ def evaluate(
     }  # fmt: skip
 
 
-def evaluate_checkpoint(
-    path: str | Path, *, worlds: int = 25, episodes: int = 10, seed: int = 0, deterministic: bool = True,
-    device: str = "cpu",
-) -> dict[str, Any]:  # fmt: skip
-    """`evaluate` a saved checkpoint on its own environment id."""
+def checkpoint_policy(
+    path: str | Path, *, deterministic: bool = True, device: str = "cpu"
+) -> tuple[Callable[[np.ndarray], np.ndarray], dict[str, Any]]:
+    """A saved checkpoint as a policy (batched observations (N, O) -> env actions (N, A)) and its metadata."""
     from asvsim.envs.config import config_for
     from asvsim.envs.port_navigation import spaces_for
     from asvsim.rl.sb3 import agent_features, to_env_action
@@ -509,6 +508,15 @@ def evaluate_checkpoint(
         act, _ = model.predict(norm(agent_features(obs, lidar_start)), deterministic=deterministic)
         return to_env_action(env_space, act) if unit else act
 
+    return policy, meta
+
+
+def evaluate_checkpoint(
+    path: str | Path, *, worlds: int = 25, episodes: int = 10, seed: int = 0, deterministic: bool = True,
+    device: str = "cpu",
+) -> dict[str, Any]:  # fmt: skip
+    """`evaluate` a saved checkpoint on its own environment id."""
+    policy, meta = checkpoint_policy(path, deterministic=deterministic, device=device)
     res = evaluate(policy, env_id=meta["env_id"], worlds=worlds, episodes=episodes, seed=seed)
     res.update(checkpoint=str(path), algo=meta["algo"], train_timesteps=meta.get("timesteps"),
                train_wall_s=meta.get("train_wall_s"), deterministic=deterministic)  # fmt: skip

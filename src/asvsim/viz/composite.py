@@ -80,22 +80,33 @@ class Compositor:
         n = 2 if frame.radar_image is not None else 1
         beside, stacked = min(rest, self.column // n), min(self.column, rest // n)
         p = max(beside, stacked) if self.column >= MIN_COLUMN_PX else 0
-        used = p * n if (n == 2 and beside >= stacked) else p
-        hud_in_column = self.column >= MIN_COLUMN_PX and self.column - used >= MIN_COLUMN_PX
-        if hud_in_column:
-            hud = Image.new("RGB", (self.column - used, rest), palette.PANEL)
+        side_by_side = n == 1 or beside >= stacked
+        used_w = p * n if side_by_side else p
+        used_h = p if side_by_side else 2 * p
+        hud_h = 10 + 20 * len(hud_lines(frame))
+        if p and side_by_side and rest - used_h < hud_h and self.column - used_w < MIN_COLUMN_PX:
+            if rest - hud_h >= 0.7 * p:  # smaller panels make room for the HUD below them
+                p = used_h = rest - hud_h
+                used_w = p * n
+        if p and self.column - used_w >= MIN_COLUMN_PX:
+            hud = Image.new("RGB", (self.column - used_w, rest), palette.PANEL)
             self._draw_hud(hud, frame)
-            canvas[y:, x0 + used :] = np.asarray(hud)
+            canvas[y:, x0 + used_w :] = np.asarray(hud)
+        elif p and rest - used_h >= hud_h:
+            hud = Image.new("RGB", (self.column, rest - used_h), palette.PANEL)
+            self._draw_hud(hud, frame)
+            canvas[y + used_h :, x0:] = np.asarray(hud)
         else:
             self._draw_hud(main, frame)
         canvas[:side, :side] = np.asarray(main)
         if p >= 32:
+            p = int(p)
             detail = self._detail_map(p).render_image(frame)
             label = f"{self.detail_span_m:.0f} m around {frame.ego_name}"
             ImageDraw.Draw(detail).text((6, 4), label, fill=palette.TEXT, font=font(13))
             canvas[y : y + p, x0 : x0 + p] = np.asarray(detail)
             if n == 2:
-                ry, rx = (y, x0 + p) if beside >= stacked else (y + p, x0)
+                ry, rx = (y, x0 + p) if side_by_side else (y + p, x0)
                 canvas[ry : ry + p, rx : rx + p] = np.asarray(radar_panel(frame.radar_image, p))
         return canvas
 
