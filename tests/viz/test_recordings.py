@@ -121,6 +121,7 @@ def test_rrd_reads_back_with_the_expected_entity_paths(tmp_path: Path):
     sim = record(tmp_path, lambda s: [RerunSink(s.scene, save_path=path)])
     ego = sim.vessel_names[0]
     paths = rrd_entity_paths(path)
-    for entity in ("/world", f"/world/vessels/{ego}", f"/world/{ego}/lidar", f"/world/{ego}/trail",
-                   f"/plots/{ego}/sog_mps", f"/plots/{ego}/heading_deg", "/world/static/land"):  # fmt: skip
+    for entity in ("/world", "/world/vessels", f"/world/{ego}/lidar", f"/world/{ego}/trail",
+                   f"/plots/{ego}/motion", f"/plots/{ego}/commands", "/world/static/land",
+                   "/world/static/water"):  # fmt: skip
         assert entity in paths, (entity, sorted(paths))

@@ -70,7 +70,11 @@ def scene_from_json(d: dict[str, Any]) -> Scene:
 
 
 def frame_to_json(f: FrameInputs) -> dict[str, Any]:
-    """A frame without its images (`radar_image`, `camera_rgb` are left out)."""
+    """A frame without its images, trail and LiDAR returns.
+
+    `radar_image`, `camera_rgb`, `trail_n` and `lidar_points_n` are left out: a recording keeps the
+    images and scans in their own topics, and a replay draws the trail from the frames' poses.
+    """
     return {
         "time_s": f.time_s,
         "ego_name": f.ego_name,
@@ -78,9 +82,7 @@ def frame_to_json(f: FrameInputs) -> dict[str, Any]:
         "ego_nu_b": _arr(f.ego_nu_b),
         "hulls": [_obj(h) for h in f.hulls],
         "commands": [list(c) for c in f.commands],
-        "trail_n": _arr(f.trail_n),
         "waypoints_n": _arr(f.waypoints_n),
-        "lidar_points_n": _arr(f.lidar_points_n),
         "plan_n": _arr(f.plan_n),
         "collided": f.collided,
         "notes": dict(f.notes),
@@ -88,7 +90,10 @@ def frame_to_json(f: FrameInputs) -> dict[str, Any]:
 
 
 def frame_from_json(d: dict[str, Any], **images: Any) -> FrameInputs:
-    """Inverse of `frame_to_json`; `images` may give `radar_image` and `camera_rgb`."""
+    """Inverse of `frame_to_json`.
+
+    `images` may give `radar_image`, `camera_rgb`, `trail_n` and `lidar_points_n`.
+    """
 
     def opt(key: str) -> np.ndarray | None:
         v = d.get(key)
@@ -101,9 +106,9 @@ def frame_from_json(d: dict[str, Any], **images: Any) -> FrameInputs:
         ego_nu_b=np.asarray(d["ego_nu_b"], float),
         hulls=tuple(_unobj(h) for h in d["hulls"]),
         commands=tuple((float(a), float(b)) for a, b in d["commands"]),
-        trail_n=opt("trail_n"),
+        trail_n=opt("trail_n") if "trail_n" in d else images.pop("trail_n", None),
         waypoints_n=opt("waypoints_n"),
-        lidar_points_n=opt("lidar_points_n"),
+        lidar_points_n=opt("lidar_points_n") if "lidar_points_n" in d else images.pop("lidar_points_n", None),
         plan_n=opt("plan_n"),
         collided=bool(d["collided"]),
         notes=dict(d.get("notes", {})),

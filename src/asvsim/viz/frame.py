@@ -136,3 +136,40 @@ def from_simulator(
         collided=bool(sim.collision_info(name).has_collided),
         notes=dict(notes or {}),
     )
+
+
+@dataclass(frozen=True)
+class HullBoxes:
+    """Oriented boxes around hull footprints, for recordings (one primitive per hull).
+
+    Attributes:
+        centre_n: (N, 3) box centres, world NED, m (z between the hull's top and bottom).
+        size_m: (N, 3) length, beam and height, m.
+        psi_rad: (N,) heading of the box's long side, rad (the box is symmetric: +- pi is the same box).
+    """
+
+    centre_n: np.ndarray
+    size_m: np.ndarray
+    psi_rad: np.ndarray
+
+
+def hull_boxes(hulls: Sequence[SceneObject]) -> HullBoxes:
+    """Oriented boxes around the footprints (principal axis of the outline), extruded over each z range."""
+    n = len(hulls)
+    centre, size, psi = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n)
+    for k, h in enumerate(hulls):
+        fp = np.asarray(h.footprint_n, float)
+        mid = 0.5 * (fp.max(axis=0) + fp.min(axis=0))
+        d = fp - mid
+        cov = d.T @ d
+        angle = 0.5 * math.atan2(2.0 * cov[0, 1], cov[0, 0] - cov[1, 1])  # the outline's long axis
+        c, s_ = math.cos(angle), math.sin(angle)
+        along, across = d @ np.array([c, s_]), d @ np.array([-s_, c])
+        a0, a1, b0, b1 = along.min(), along.max(), across.min(), across.max()
+        z_top = float(h.z_top)
+        z_bottom = max(float(h.z_bottom), z_top + 0.1)
+        ca, cb = 0.5 * (a0 + a1), 0.5 * (b0 + b1)
+        centre[k] = (mid[0] + ca * c - cb * s_, mid[1] + ca * s_ + cb * c, 0.5 * (z_top + z_bottom))
+        size[k] = (a1 - a0, b1 - b0, z_bottom - z_top)
+        psi[k] = angle
+    return HullBoxes(centre, size, psi)

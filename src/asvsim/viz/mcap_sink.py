@@ -5,10 +5,10 @@ Topics (log times are simulation time in nanoseconds from the run's start):
     /tf_static            foxglove.FrameTransforms  map (ENU, z up) -> world_ned, once
     /tf                   foxglove.FrameTransforms  world_ned -> each vessel's body frame (x fwd, y stbd, z down)
     /scene/static         foxglove.SceneUpdate      the world's objects as prisms in class colours, once
-    /scene/vessels        foxglove.SceneUpdate      vessels and traffic hulls at their poses
+    /scene/vessels        foxglove.SceneUpdate      vessels and traffic as oriented boxes at their poses
     /<ego>/pose           foxglove.PoseInFrame      the ego's pose in world_ned
     /<ego>/lidar          foxglove.PointCloud       LiDAR returns in world_ned: x, y, z (float32), semantic (uint8)
-    /<ego>/radar          foxglove.CompressedImage  radar display (PNG)
+    /<ego>/radar          foxglove.CompressedImage  radar display (JPEG, at most 512 px)
     /<ego>/camera/<name>  foxglove.CompressedImage  camera RGB (PNG)
     /<ego>/gnss           foxglove.LocationFix      GNSS fix
     /events               foxglove.Log              collisions and other events
@@ -28,6 +28,7 @@ import numpy as np
 
 from asvsim.viz import palette
 from asvsim.viz.codec import frame_to_json, scene_to_json
+from asvsim.viz.frame import hull_boxes
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SceneObject, extrude
 
@@ -43,6 +44,14 @@ def _png(rgb: np.ndarray) -> bytes:
 
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="PNG", compress_level=1)
+    return buf.getvalue()
+
+
+def _jpeg(rgb: np.ndarray, quality: int = 85) -> bytes:
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="JPEG", quality=quality)
     return buf.getvalue()
 
 
@@ -65,20 +74,6 @@ def radar_rgb(image: np.ndarray, max_px: int = RADAR_MAX_PX) -> np.ndarray:
         f = f.resize((max_px, max_px * f.height // f.width), Image.Resampling.BOX)
     v = np.clip(np.nan_to_num(np.asarray(f)), 0.0, 1.0)
     return (v[..., None] * np.asarray(palette.RADAR_ECHO, np.float32)).astype(np.uint8)
-
-
-def _convex_prism(fp: np.ndarray, z_top: float, z_bottom: float) -> np.ndarray:
-    """Triangle corners (3 T, 3) of a convex footprint extruded from z_top to z_bottom (NED)."""
-    n = len(fp)
-    top = np.c_[fp, np.full(n, z_top)]
-    bottom = np.c_[fp, np.full(n, z_bottom)]
-    k = np.arange(1, n - 1)
-    caps = [np.stack([np.repeat(top[:1], n - 2, 0), top[k], top[k + 1]], 1),
-            np.stack([np.repeat(bottom[:1], n - 2, 0), bottom[k + 1], bottom[k]], 1)]  # fmt: skip
-    j = np.arange(n)
-    nxt = (j + 1) % n
-    walls = [np.stack([top[j], bottom[j], bottom[nxt]], 1), np.stack([top[j], bottom[nxt], top[nxt]], 1)]
-    return np.concatenate(caps + walls).reshape(-1, 3)
 
 
 class McapSink:
@@ -142,21 +137,14 @@ class McapSink:
         m = self._fg.messages
         return m.Pose(position=m.Vector3(x=x, y=y, z=z), orientation=self._yaw(psi))
 
-    def _prism(self, o: SceneObject, colour: palette.RGB, t_s: float, convex: bool = False) -> Any:
-        """A scene entity: the object's footprint extruded over its z range, as a triangle list.
-
-        `convex`: a fan triangulation, for hulls; else a constrained Delaunay one.
-        """
+    def _prism(self, o: SceneObject, colour: palette.RGB, t_s: float) -> Any:
+        """A scene entity: the object's footprint extruded over its z range, as a triangle list."""
         m = self._fg.messages
         z_top, z_bottom = float(o.z_top), float(o.z_bottom)
         if not z_top < z_bottom:
             z_bottom = z_top + 0.1
-        fp = np.asarray(o.footprint_n, float)
-        if convex:
-            tri = _convex_prism(fp, z_top, z_bottom)
-        else:
-            mesh = extrude(fp, z_top, z_bottom, 0, o.holes_n)
-            tri = mesh.vertices_n[mesh.triangles.reshape(-1)]
+        mesh = extrude(np.asarray(o.footprint_n, float), z_top, z_bottom, 0, o.holes_n)
+        tri = mesh.vertices_n[mesh.triangles.reshape(-1)]
         points = [m.Point3(x=x, y=y, z=z) for x, y, z in tri.tolist()]
         r, g, b = (c / 255.0 for c in colour)
         return m.SceneEntity(
@@ -188,10 +176,17 @@ class McapSink:
         f = capture.frame
         t = f.time_s
         ego = f.ego_name
-        transforms, entities = [], []
-        for h in f.hulls:
-            colour = palette.EGO if h.name == f.ego_name else palette.class_colour(h.semantic)
-            entities.append(self._prism(h, colour, t, convex=True))
+        transforms = []
+        boxes = hull_boxes(f.hulls)
+        cubes = []
+        for k, h in enumerate(f.hulls):
+            r, g, b = (c / 255.0 for c in (palette.EGO if h.name == ego else palette.class_colour(h.semantic)))
+            cx, cy, cz = (float(v) for v in boxes.centre_n[k])
+            lx, ly, lz = (float(v) for v in boxes.size_m[k])
+            pose = self._pose(cx, cy, cz, float(boxes.psi_rad[k]))
+            size = m.Vector3(x=lx, y=ly, z=lz)
+            cubes.append(m.CubePrimitive(pose=pose, size=size, color=m.Color(r=r, g=g, b=b, a=1.0)))
+        entities = [m.SceneEntity(timestamp=self._stamp(t), frame_id=WORLD_FRAME, id="vessels", cubes=cubes)]
         x, y, psi = (float(v) for v in f.ego_eta_n)
         transforms.append(
             m.FrameTransform(
@@ -209,8 +204,8 @@ class McapSink:
         if capture.lidar is not None and self._is_new("lidar", capture.lidar):
             self._log("PointCloud", f"/{ego}/lidar", self._cloud(capture.lidar, t), t)
         if f.radar_image is not None and self._is_new("radar", capture.radar):
-            img = m.CompressedImage(timestamp=self._stamp(t), frame_id=ego, data=_png(radar_rgb(f.radar_image)),
-                                    format="png")  # fmt: skip
+            img = m.CompressedImage(timestamp=self._stamp(t), frame_id=ego, data=_jpeg(radar_rgb(f.radar_image)),
+                                    format="jpeg")  # fmt: skip
             self._log("CompressedImage", f"/{ego}/radar", img, t)
         for name, cam in capture.cameras.items():
             if not self._is_new(f"camera/{name}", cam):

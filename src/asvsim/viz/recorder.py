@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 import os
+import queue
+import threading
 from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -113,8 +115,56 @@ def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
     return out
 
 
+class _Writer:
+    """Hands captures to the sinks on one background thread, in order.
+
+    The queue is bounded: a slow sink makes `put` wait instead of holding captures without end. A
+    sink's exception is raised again in the recording thread by the next `put` or by `close`.
+    """
+
+    def __init__(self, sinks: Sequence[Sink], depth: int = 8) -> None:
+        self.sinks = list(sinks)
+        self._queue: queue.Queue[Capture | None] = queue.Queue(maxsize=depth)
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._run, name="asvsim-recorder", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        while True:
+            cap = self._queue.get()
+            if cap is None:
+                return
+            if self._error is not None:
+                continue  # drain after a failure
+            try:
+                for sink in self.sinks:
+                    sink.write(cap)
+            except BaseException as exc:  # noqa: BLE001 - re-raised in the recording thread
+                self._error = exc
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            raise self._error
+
+    def put(self, cap: Capture) -> None:
+        """Queue one capture (waits while the queue is full)."""
+        self._raise()
+        self._queue.put(cap)
+
+    def close(self) -> None:
+        """Write what is queued, stop the thread, close the sinks."""
+        self._queue.put(None)
+        self._thread.join()
+        for sink in self.sinks:
+            sink.close()
+        self._raise()
+
+
 class RunRecorder:
     """Samples `sim` every 1 / rate_hz simulated seconds into `sinks`.
+
+    The sinks write on a background thread (`background`, default), so that encoding overlaps the
+    simulation; they see the captures in order and produce the same bytes either way.
 
     Args:
         sim: the simulator (read only).
@@ -122,6 +172,7 @@ class RunRecorder:
         ego: the vessel described (default: the first).
         rate_hz: samples per simulated second, 1 to 120.
         waypoints_n: (W, 2) waypoints to draw (default: the simulator's goal, if any).
+        background: write on a background thread.
     """
 
     def __init__(
@@ -132,6 +183,7 @@ class RunRecorder:
         ego: str | None = None,
         rate_hz: float = 10.0,
         waypoints_n: np.ndarray | None = None,
+        background: bool = True,
     ) -> None:
         self.sim = sim
         self.ego = ego if ego is not None else sim.vessel_names[0]
@@ -144,6 +196,7 @@ class RunRecorder:
         self._trail: deque[tuple[float, float]] = deque(maxlen=TRAIL_FRAMES)
         self._next_s = float(sim.time_s)
         self._collided = False
+        self._writer = _Writer(self.sinks) if background and self.sinks else None
 
     def steps_to_next_frame(self) -> int:
         """Physics steps until the next sample is due (at least 1)."""
@@ -175,15 +228,22 @@ class RunRecorder:
             events = (f"collision of {self.ego} with {self.sim.collision_info(self.ego).object_name}",)
         self._collided = frame.collided
         cap = Capture(frame, data["lidar"], data["radar"], data["cameras"], data["gnss"], events)
-        for sink in self.sinks:
-            sink.write(cap)
+        if self._writer is not None:
+            self._writer.put(cap)
+        else:
+            for sink in self.sinks:
+                sink.write(cap)
         self.captures += 1
         while self._next_s <= t + 1e-9:
             self._next_s += self.period_s
         return True
 
     def close(self) -> None:
-        """Close every sink."""
+        """Finish writing and close every sink."""
+        if self._writer is not None:
+            writer, self._writer = self._writer, None
+            writer.close()
+            return
         for sink in self.sinks:
             sink.close()
 

@@ -3,7 +3,8 @@
 `asvsim replay FILE.mcap --video out.mp4` uses it.
 
 The map comes from the `/asvsim/scene` message and each frame from `/asvsim/frame`; the radar
-panel shows the latest `/<ego>/radar` image at or before the frame's time.
+panel shows the latest `/<ego>/radar` image and the map the latest `/<ego>/lidar` scan at or
+before the frame's time; the trail is drawn from the frames' poses.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import numpy as np
 
 from asvsim.viz.codec import frame_from_json, scene_from_json
 from asvsim.viz.frame import FrameInputs
+from asvsim.viz.recorder import TRAIL_FRAMES
 from asvsim.world.scene import Scene
 
 
@@ -26,10 +28,17 @@ class RecordingError(ValueError):
     """A file that is not a recording asvsim can play back (the message says why)."""
 
 
-def _decode_png(data: bytes) -> np.ndarray:
+def _decode_image(data: bytes) -> np.ndarray:
+    """A PNG or JPEG as (H, W, 3) uint8 RGB."""
     from PIL import Image
 
     return np.asarray(Image.open(io.BytesIO(data)).convert("RGB"))
+
+
+def _cloud_xy(data: bytes, stride: int) -> np.ndarray:
+    """The (x, y) of a PointCloud's points written by `McapSink` (float32 x, y, z first)."""
+    pts = np.frombuffer(data, dtype=np.uint8).reshape(-1, stride)[:, :12].copy().view("<f4")
+    return pts[:, :2].astype(float)
 
 
 def mcap_frames(path: str | os.PathLike) -> tuple[Scene, Iterator[FrameInputs]]:
@@ -61,15 +70,24 @@ def mcap_frames(path: str | os.PathLike) -> tuple[Scene, Iterator[FrameInputs]]:
         factory = DecoderFactory()
         decoders: dict[int, Any] = {}
         radar: np.ndarray | None = None
+        lidar: np.ndarray | None = None
+        trail: list[list[float]] = []
         with open(p, "rb") as fh:
             for schema, channel, msg in make_reader(fh).iter_messages(log_time_order=True):
                 topic = channel.topic
-                if topic.endswith("/radar") and schema is not None:
+                if topic.endswith(("/radar", "/lidar")) and schema is not None:
                     if schema.id not in decoders:
                         decoders[schema.id] = factory.decoder_for(channel.message_encoding, schema)
-                    radar = _decode_png(decoders[schema.id](msg.data).data)
+                    decoded = decoders[schema.id](msg.data)
+                    if topic.endswith("/radar"):
+                        radar = _decode_image(decoded.data)
+                    else:
+                        lidar = _cloud_xy(decoded.data, decoded.point_stride)
                 elif topic == "/asvsim/frame":
-                    yield frame_from_json(json.loads(msg.data), radar_image=radar)
+                    d = json.loads(msg.data)
+                    trail.append(d["ego_eta_n"][:2])
+                    yield frame_from_json(d, radar_image=radar, trail_n=np.asarray(trail[-TRAIL_FRAMES:]),
+                                          lidar_points_n=lidar)  # fmt: skip
 
     return scene, frames()
 

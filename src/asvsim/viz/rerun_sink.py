@@ -8,12 +8,13 @@ Everything is logged on the `sim_time` timeline (simulation seconds). Entity pat
     world                       view coordinates FRD (world NED: x north, y east, z down)
     world/static/<class>        the scene's objects of one semantic class as one mesh (static)
     world/static/water          the water surface at z = 0 (static)
-    world/vessels/<name>        vessel and traffic hulls (meshes at their poses)
+    world/vessels               vessels and traffic as oriented boxes, labelled with their names
     world/<ego>/trail           the ego's trail (line strip)
     world/<ego>/lidar           LiDAR returns, class ids with the class annotation context
     radar/<ego>                 radar display image
     camera/<ego>/<name>         camera RGB images
-    plots/<ego>/<quantity>      speed over ground, heading, yaw rate, thrust and angle commands
+    plots/<ego>/motion          speed over ground (m/s), heading (deg), yaw rate (deg/s)
+    plots/<ego>/commands        thrust and angle command of each thruster
     events                      collisions and other events (text log)
 """
 
@@ -25,9 +26,13 @@ from typing import Any
 import numpy as np
 
 from asvsim.viz import palette
-from asvsim.viz.mcap_sink import _convex_prism, radar_rgb
+from asvsim.viz.frame import hull_boxes
+from asvsim.viz.mcap_sink import radar_rgb
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SemanticClass
+
+#: The trail (a line strip of all past positions) is logged with every TRAIL_EVERY-th capture.
+TRAIL_EVERY = 10
 
 
 class RerunSink:
@@ -84,6 +89,8 @@ class RerunSink:
             rr.serve_web_viewer(web_port=port, open_browser=False, connect_to=self.uri)
             self.web_url = f"http://127.0.0.1:{port}/?url={self.uri}"
         self._is_new = NewData()
+        self._plot_names: set[str] = set()
+        self._captures = 0
         self._log_static(scene)
 
     def _log_static(self, scene: Scene) -> None:
@@ -127,13 +134,19 @@ class RerunSink:
         f = capture.frame
         ego = f.ego_name
         rec.set_time("sim_time", duration=float(f.time_s))
-        for h in f.hulls:
-            if len(h.footprint_n) < 3:
-                continue
-            tri = _convex_prism(np.asarray(h.footprint_n, float), float(h.z_top), max(float(h.z_bottom), h.z_top + 0.1))
-            colour = palette.EGO if h.name == ego else palette.class_colour(h.semantic)
-            rec.log(f"world/vessels/{h.name}", rr.Mesh3D(vertex_positions=tri.astype(np.float32), albedo_factor=colour))
-        if f.trail_n is not None and len(f.trail_n) > 1:
+        if f.hulls:
+            boxes = hull_boxes(f.hulls)
+            quats = np.c_[np.zeros((len(boxes.psi_rad), 2)), np.sin(0.5 * boxes.psi_rad), np.cos(0.5 * boxes.psi_rad)]
+            colours = [palette.EGO if h.name == ego else palette.class_colour(h.semantic) for h in f.hulls]
+            rec.log(
+                "world/vessels",
+                rr.Boxes3D(
+                    centers=boxes.centre_n, half_sizes=0.5 * boxes.size_m, quaternions=quats,
+                    colors=colours, labels=[h.name for h in f.hulls], fill_mode="solid",
+                ),
+            )  # fmt: skip
+        self._captures += 1
+        if f.trail_n is not None and len(f.trail_n) > 1 and self._captures % TRAIL_EVERY == 1:
             trail = np.c_[f.trail_n, np.zeros(len(f.trail_n))]
             rec.log(f"world/{ego}/trail", rr.LineStrips3D([trail], colors=[palette.TRAIL]))
         if self._is_new("lidar", capture.lidar):
@@ -147,15 +160,17 @@ class RerunSink:
             if self._is_new(f"camera/{name}", cam):
                 rec.log(f"camera/{ego}/{name}", rr.Image(cam.rgb))
         psi = float(f.ego_eta_n[2])
-        for quantity, value in (
-            ("sog_mps", f.speed_over_ground_mps),
-            ("heading_deg", float(np.degrees(psi)) % 360.0),
-            ("yaw_rate_degps", float(np.degrees(f.ego_nu_b[2]))),
-        ):
-            rec.log(f"plots/{ego}/{quantity}", rr.Scalars(value))
-        for k, (thrust, angle) in enumerate(f.commands):
-            rec.log(f"plots/{ego}/thrust_{k}", rr.Scalars(thrust))
-            rec.log(f"plots/{ego}/angle_{k}", rr.Scalars(angle))
+        rec.log(f"plots/{ego}/motion", rr.Scalars([f.speed_over_ground_mps, float(np.degrees(psi)) % 360.0,
+                                                   float(np.degrees(f.ego_nu_b[2]))]))  # fmt: skip
+        if f.commands:
+            rec.log(f"plots/{ego}/commands", rr.Scalars([v for pair in f.commands for v in pair]))
+        if ego not in self._plot_names:
+            self._plot_names.add(ego)
+            rec.log(f"plots/{ego}/motion", rr.SeriesLines(names=["SOG m/s", "heading deg", "yaw rate deg/s"]),
+                    static=True)  # fmt: skip
+            names = [f"{q}_{k}" for k in range(len(f.commands)) for q in ("thrust", "angle")]
+            if names:
+                rec.log(f"plots/{ego}/commands", rr.SeriesLines(names=names), static=True)
         for text in capture.events:
             rec.log("events", rr.TextLog(text, level=rr.TextLogLevel.WARN))
 
