@@ -15,6 +15,8 @@ class SensorBase(Generic[DataT]):
 
     cfg: Any
     _data: DataT | None = None
+    #: The sensor's generator (noise, clutter), None for a noise-free sensor.
+    rng: np.random.Generator | None = None
     #: Attributes that change while the sensor runs (besides `rng` and `_data`); `get_state` copies them.
     _state_attrs: tuple[str, ...] = ()
 
@@ -49,6 +51,8 @@ class SensorBase(Generic[DataT]):
         """Return to a `get_state` copy; the sensor then repeats its outputs exactly."""
         for k, v in state.items():
             if k == "rng":
+                if self.rng is None:
+                    raise ValueError(f"sensor {self.name}: the state holds a generator but the sensor has none")
                 self.rng.bit_generator.state = copy.deepcopy(v)
             else:
                 setattr(self, k, copy.deepcopy(v))

@@ -196,7 +196,8 @@ class CameraConfig:
     def mount(self) -> SensorMount:
         """The mount as a `SensorMount` (position m, roll/pitch/yaw rad)."""
         r, p, y = self.rpy_rad
-        return SensorMount(p_bs_b=tuple(self.p_sensor_b), roll_rad=r, pitch_rad=p, yaw_rad=y)
+        x, yy, z = self.p_sensor_b
+        return SensorMount(p_bs_b=(float(x), float(yy), float(z)), roll_rad=r, pitch_rad=p, yaw_rad=y)
 
     @classmethod
     def from_mount(cls, name: str, mount: SensorMount, capture: CaptureCfg | None = None) -> CameraConfig:
@@ -207,7 +208,7 @@ class CameraConfig:
             width=cap.width,
             height=cap.height,
             fov_rad=cap.fov_rad,
-            p_sensor_b=tuple(float(v) for v in mount.p_bs_b),
+            p_sensor_b=(float(mount.p_bs_b[0]), float(mount.p_bs_b[1]), float(mount.p_bs_b[2])),
             rpy_rad=(mount.roll_rad, mount.pitch_rad, mount.yaw_rad),
         )
 

@@ -133,7 +133,12 @@ def box3d_from_mesh(mesh: TriangleMesh, object_index: int, yaw: float | None = N
     lo, hi = loc.min(axis=0), loc.max(axis=0)
     mid = 0.5 * (lo + hi)
     center = (c * mid[0] - s * mid[1], s * mid[0] + c * mid[1], mid[2])
-    return Box3D(tuple(float(x) for x in center), tuple(float(x) for x in hi - lo), float(yaw))
+    size = hi - lo
+    return Box3D(
+        (float(center[0]), float(center[1]), float(center[2])),
+        (float(size[0]), float(size[1]), float(size[2])),
+        float(yaw),
+    )
 
 
 def box3d_corners(box: Box3D) -> np.ndarray:

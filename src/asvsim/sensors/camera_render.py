@@ -24,11 +24,27 @@ pixels; the FOV is horizontal, as AirSim's FOV_Degrees). Images are returned top
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
 from asvsim.world.scene import TriangleMesh
+
+if TYPE_CHECKING:
+    import moderngl
+
+
+def _rgb(values: Iterable[float]) -> tuple[float, float, float]:
+    """Three channel values as a tuple."""
+    r, g, b = values
+    return float(r), float(g), float(b)
+
+
+def _uniform(prog: moderngl.Program, name: str) -> moderngl.Uniform:
+    """A program's uniform `name` (every name this module sets is a plain uniform)."""
+    return cast("moderngl.Uniform", prog[name])
 
 _MESH_VS = """
 #version 330
@@ -235,9 +251,9 @@ class Lighting:
         day = float(np.clip(math.sin(elev) * 4.0 + 0.3, 0.0, 1.0))
         low = float(np.clip(1.0 - abs(math.sin(elev)) * 4.0, 0.0, 1.0)) * (1.0 if elev > -0.2 else 0.0)
         night = (0.01, 0.015, 0.03)
-        sun_c = tuple(day * (a * (1 - low) + b * low) for a, b in zip((1.0, 0.96, 0.9), (1.0, 0.55, 0.3), strict=True))
-        zen = tuple(n + day * (a - n) for a, n in zip((0.25, 0.45, 0.85), night, strict=True))
-        hor = tuple(
+        sun_c = _rgb(day * (a * (1 - low) + b * low) for a, b in zip((1.0, 0.96, 0.9), (1.0, 0.55, 0.3), strict=True))
+        zen = _rgb(n + day * (a - n) for a, n in zip((0.25, 0.45, 0.85), night, strict=True))
+        hor = _rgb(
             n + day * (a * (1 - low) + b * low - n)
             for a, b, n in zip((0.75, 0.82, 0.9), (0.95, 0.6, 0.4), night, strict=True)
         )
@@ -348,7 +364,7 @@ class Renderer:
         self.height = int(height)
         self.origin_n = np.zeros(3) if origin_n is None else np.asarray(origin_n, dtype=np.float64)
         self.cull_back_faces = bool(cull_back_faces)
-        kwargs = {"backend": backend} if backend else {}
+        kwargs: dict[str, Any] = {"backend": backend} if backend else {}
         try:
             self.ctx = moderngl.create_standalone_context(require=330, **kwargs)
         except Exception as exc:  # noqa: BLE001 - moderngl raises plain Exception subclasses
@@ -377,7 +393,8 @@ class Renderer:
         self._bg_vbo = ctx.buffer(quad.tobytes())
         self._bg_vao = ctx.vertex_array(self._bg_prog, [(self._bg_vbo, "2f", "in_xy")])
         self._static: tuple | None = None
-        self._dyn_vbo = None
+        self._dyn_vbo: moderngl.Buffer | None = None
+        self._dyn_vao: moderngl.VertexArray | None = None
         self._dyn_capacity = 0
 
     def release(self) -> None:
@@ -390,7 +407,8 @@ class Renderer:
     def __exit__(self, *exc: object) -> None:
         self.release()
 
-    def _vao(self, vbo):  # noqa: ANN001, ANN202
+    def _vao(self, vbo: moderngl.Buffer) -> moderngl.VertexArray:
+        """A vertex array of the mesh program over `vbo` (position, normal, id, albedo per vertex)."""
         return self.ctx.vertex_array(
             self._mesh_prog, [(vbo, "3f 3f 1i 3f", "in_pos", "in_normal", "in_id", "in_albedo")]
         )
@@ -443,16 +461,16 @@ class Renderer:
         for prog in (self._mesh_prog, self._bg_prog):
             for k, val in common.items():
                 if k in prog:
-                    prog[k].value = val
-        self._mesh_prog["u_mvp"].write(mvp.T.astype("f4").tobytes())
-        self._mesh_prog["u_ambient"].value = light.ambient
+                    _uniform(prog, k).value = val
+        _uniform(self._mesh_prog, "u_mvp").write(mvp.T.astype("f4").tobytes())
+        _uniform(self._mesh_prog, "u_ambient").value = light.ambient
         bg = self._bg_prog
-        bg["u_right"].value = tuple(right)
-        bg["u_down"].value = tuple(down)
-        bg["u_intr"].value = (f, w / 2.0, h / 2.0, float(h))
-        bg["u_near_far"].value = (n, fa)
-        bg["u_water_id"].value = int(water_id)
-        bg["u_sky_id"].value = int(sky_id)
+        _uniform(bg, "u_right").value = tuple(right)
+        _uniform(bg, "u_down").value = tuple(down)
+        _uniform(bg, "u_intr").value = (f, w / 2.0, h / 2.0, float(h))
+        _uniform(bg, "u_near_far").value = (n, fa)
+        _uniform(bg, "u_water_id").value = int(water_id)
+        _uniform(bg, "u_sky_id").value = int(sky_id)
 
     def render(
         self,
@@ -506,9 +524,10 @@ class Renderer:
             self._static[1].render(moderngl.TRIANGLES, vertices=self._static[2])
         if dynamic is not None and len(dynamic[0].triangles):
             data = _soup(dynamic[0], dynamic[1], dynamic[2], self.origin_n)
-            if self._dyn_vbo is None or len(data) > self._dyn_capacity:
-                if self._dyn_vbo is not None:
+            if self._dyn_vbo is None or self._dyn_vao is None or len(data) > self._dyn_capacity:
+                if self._dyn_vao is not None:
                     self._dyn_vao.release()
+                if self._dyn_vbo is not None:
                     self._dyn_vbo.release()
                 self._dyn_capacity = max(len(data), 2 * self._dyn_capacity)
                 self._dyn_vbo = ctx.buffer(reserve=self._dyn_capacity)

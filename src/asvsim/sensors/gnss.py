@@ -93,6 +93,7 @@ class Gnss(SensorBase[GnssData]):
         p = pose.p_nb_n + np.einsum("nij,j->ni", pose.R_nb, np.asarray(cfg.mount.p_bs_b, float))
         eph, epv = accuracy_at(cfg, time_s - self._t0)
         if cfg.position_noise:
+            assert self.rng is not None  # required at construction when position_noise
             noise = self.rng.standard_normal(p.shape) * np.array([eph / math.sqrt(2), eph / math.sqrt(2), epv])
             p = p + noise
         lat, lon, alt = ned_to_geodetic(p, cfg.origin)

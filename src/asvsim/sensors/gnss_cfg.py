@@ -136,7 +136,7 @@ class GnssCfg:
         where = path if path is not None else f"Sensors.{name}"
         r = BlockReader(block, where, AIRSIM_KEYS | COMMON_KEYS, SENSOR_IGNORED_KEYS, notes, strict=strict)
         d = cls()
-        values = {f: r.number(k, getattr(d, f)) for f, k in AIRSIM_KEY_OF_FIELD.items()}
+        values: dict[str, Any] = {f: r.number(k, getattr(d, f)) for f, k in AIRSIM_KEY_OF_FIELD.items()}
         mount = SensorMount(p_bs_b=r.mount().p_bs_b)
         return build_with_keys(
             lambda: cls(name=name, origin=origin if origin is not None else GeoOrigin(), mount=mount, **values),

@@ -111,10 +111,12 @@ class Imu(SensorBase[ImuData]):
             self._gyro_bias = np.tile(np.asarray(cfg.gyro_turn_on_bias, float), (n, 1))
             self._accel_bias = np.tile(np.asarray(cfg.accel_turn_on_bias, float), (n, 1))
         gb, ab = self._gyro_bias, self._accel_bias
+        assert gb is not None and ab is not None  # set just above
         if cfg.generate_noise:
             last = self._last_t if self._last_t is not None else time_s
             dt = max(time_s - last, cfg.min_sample_time_s)
             sq = math.sqrt(dt)
+            assert self.rng is not None  # required at construction when generate_noise
             z = self.rng.standard_normal((4, n, 3))
             gyro = gyro + z[0] * (cfg.gyro_arw / sq) + gb
             accel = accel + z[2] * (cfg.accel_vrw / sq) + ab

@@ -103,6 +103,7 @@ class Lidar(SensorBase[LidarData]):
             sigma = cfg.min_noise_std_m * (
                 1.0 + np.where(hit, dist, 0.0) / cfg.range_m * (cfg.noise_distance_scale - 1.0)
             )
+            assert self.rng is not None  # required at construction when generate_noise
             noise = self.rng.standard_normal(dist.shape) * sigma
             dist = np.where(hit, dist + noise, np.inf)
         hit = np.isfinite(dist)

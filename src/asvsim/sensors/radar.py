@@ -259,12 +259,14 @@ class Radar(SensorBase[RadarData]):
                 dets.append(_no_detections())
                 heads.append(heading)
                 continue
+            assert self.renderer is not None  # made for paper mode
             rel = pts_n[:, :2] - scan.p_ns_n[i, :2]
             up_heading = 0.0 if cfg.orientation == "north_up" else heading
             c, s = math.cos(up_heading), math.sin(up_heading)
             uv = np.stack([c * rel[:, 0] + s * rel[:, 1], -s * rel[:, 0] + c * rel[:, 1]], axis=1)
             intensity = None
             if cosine:
+                assert scan.normals_n is not None  # asked for with normals=cosine
                 ray = pts_n - scan.p_ns_n[i]
                 ray /= np.linalg.norm(ray, axis=1, keepdims=True)
                 cos_inc = np.abs(np.einsum("ij,ij->i", scan.normals_n[i][keep[i]], ray))
@@ -298,7 +300,7 @@ class Radar(SensorBase[RadarData]):
             mode=cfg.mode,
             image=np.stack(images),
             ppi=np.stack(ppis) if paper else None,
-            echo_power=np.stack(powers) if paper and powers[0] is not None else None,
+            echo_power=np.stack([p for p in powers if p is not None]) if paper and powers[0] is not None else None,
             lidar_image=None if paper else np.stack(lidar_imgs),
             points_n=tuple(points),
             p_radar_n=scan.p_ns_n,

@@ -242,7 +242,12 @@ def cast_water(
     normals: bool = False,
 ) -> RayHits:
     """Hits of rays on the water surface, the plane z = 0 seen from above (origin z < 0)."""
-    rays = origins_n if isinstance(origins_n, Rays) else Rays.make(origins_n, directions_n, max_range_m)
+    if isinstance(origins_n, Rays):
+        rays = origins_n
+    elif directions_n is None:
+        raise ValueError("directions_n: required with an origins array (or pass a Rays)")
+    else:
+        rays = Rays.make(origins_n, directions_n, max_range_m)
     o, d = rays.origins_n, rays.directions_n
     with np.errstate(divide="ignore", invalid="ignore"):
         t = -o[:, 2] / d[:, 2]

@@ -82,7 +82,7 @@ class CameraMethods(ServiceCore):
             sensor.release()
             raise MethodError(f"rendering camera {cam.name} failed: {type(exc).__name__}: {exc}") from exc
         q = data.orientation_wxyz
-        common = dict(
+        common: dict[str, Any] = dict(
             camera_name=req.camera_name,
             image_type=req.image_type,
             compress=req.compress,

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from asvsim import __version__
+from asvsim.dynamics.model import PhysicsMode
 from asvsim.rpc import structs
 from asvsim.rpc.clock import ClockMode
 from asvsim.rpc.settings import Settings
@@ -53,7 +54,7 @@ class ServeConfig:
     clock: ClockMode = "realtime"
     clock_speed: float | None = None
     physics_dt: float | None = None
-    mode: str = "paper"
+    mode: PhysicsMode = "paper"
     seed: int = 0
     output_dir: Path | None = None
 

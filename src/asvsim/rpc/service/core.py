@@ -139,6 +139,8 @@ class ServiceCore:
 
         seed = int(self._rng.integers(0, 2**63 - 1))
         cfg = s.params
+        if cfg is None:
+            raise ValueError(f"sensor {s.name}: SensorType {int(s.sensor_type)} is not modelled by asvsim")
         if isinstance(cfg, GnssCfg):  # the NED origin of the world, such that the player start is OriginGeopoint
             cfg = replace(cfg, origin=GeoOrigin(**self._world_origin_geo()))
         return sensor_from_cfg(cfg, rng=np.random.default_rng(seed))

@@ -70,9 +70,9 @@ class VesselMethods(ServiceCore):
             self.sim.set_disturbances(
                 name,
                 wind_force_n=wind,
-                wind_force_dir_rad=wrap_angle(wdir),
+                wind_force_dir_rad=float(wrap_angle(wdir)),
                 current_speed_mps=speed,
-                current_dir_rad=wrap_angle(direction),
+                current_dir_rad=float(wrap_angle(direction)),
             )
 
     def simSetWind(self, wind: Any) -> None:  # noqa: N802

@@ -61,7 +61,7 @@ class WorldMethods(ServiceCore):
                 psi = q.yaw()
             if v < 0:  # moving backwards = moving forwards the other way
                 psi, v = psi + math.pi, -v
-            psi = wrap_angle(psi)
+            psi = float(wrap_angle(psi))
             t = self.sim.time_s
             speed_mps = v / 100.0
             prefix = "BuoySpawn_" if kind == "buoy" else "NPCSpawn_"
@@ -196,11 +196,11 @@ class WorldMethods(ServiceCore):
             if o.name == name:
                 e = o.pose_at(self.sim.time_s)
                 return np.array([e[0], e[1], 0.0, e[2]])
-        for o in self.sim.scene.objects:
-            if o.name == name:
-                fp = np.asarray(o.footprint_n, float)
+        for so in self.sim.scene.objects:
+            if so.name == name:
+                fp = np.asarray(so.footprint_n, dtype=float)
                 c = fp.mean(axis=0) if len(fp) else np.zeros(2)
-                return np.array([c[0], c[1], float(o.z_top), 0.0])
+                return np.array([c[0], c[1], float(so.z_top), 0.0])
         return None
 
     def simGetObjectPose(self, object_name: Any, ned: Any) -> structs.Pose:  # noqa: N802
