@@ -301,6 +301,20 @@ def test_collision_flag_is_cleared_on_read(served):
     assert c.simGetCollisionInfo().has_collided is False
 
 
+def test_camera_info_pose_is_the_mount_carried_by_the_vessel(served):
+    c = client_for(served)
+    c.simSetVehiclePose(airsim.Pose(airsim.Vector3r(10, -20, 0), airsim.to_quaternion(0, 0, math.pi / 2)), True)
+    back = c.simGetCameraInfo("4")  # back_center: x = -0.45 * 5 m, 2 m above the water, looking aft
+    assert (back.pose.position.x_val, back.pose.position.y_val, back.pose.position.z_val) == pytest.approx(
+        (10.0, -20.0 - 2.25, -2.0), abs=1e-5
+    )
+    pitch, roll, yaw = airsim.to_eularian_angles(back.pose.orientation)
+    assert (pitch, roll) == pytest.approx((0.0, 0.0), abs=1e-6)
+    assert math.remainder(yaw + math.pi / 2, 2 * math.pi) == pytest.approx(0.0, abs=1e-6)  # heading 90 + 180 deg
+    down = c.simGetCameraInfo("bottom_center")
+    assert airsim.to_eularian_angles(down.pose.orientation)[0] == pytest.approx(-math.pi / 2, abs=1e-3)
+
+
 def test_vehicle_pose_round_trip_and_reset(served):
     c = client_for(served)
     c.simSetVehiclePose(airsim.Pose(airsim.Vector3r(10, -20, 0), airsim.to_quaternion(0, 0, 0.5)), True)

@@ -141,13 +141,12 @@ class CameraMethods(ServiceCore):
             cam = self._camera_settings(vehicle, cam_name)
             if cam is None:
                 raise MethodError(f"Camera with name {cam_name} was not found on vehicle {vehicle}")
-            st = self.sim.vessel_state(vehicle)
-            psi = st.eta_n[2]
-            c, s = math.cos(psi), math.sin(psi)
-            m = cam.mount
-            mx, my, mz = m.p_bs_b
-            p = self._ned(np.array([st.eta_n[0] + c * mx - s * my, st.eta_n[1] + s * mx + c * my, mz]))
-            q = structs.Quaternionr.from_euler(m.roll_rad, m.pitch_rad, psi + m.yaw_rad)
+            from asvsim.sensors.camera import camera_pose_n
+            from asvsim.sensors.frames import quaternion_from_rotation
+
+            p_n, r_nc = camera_pose_n(cam.config_for(0), self.sim.vessel_state(vehicle).eta_n)
+            p = self._ned(p_n)
+            q = structs.Quaternionr(*(float(v) for v in quaternion_from_rotation(r_nc)))
             cap = cam.capture_for(0)
             fov = cap.fov_rad
             f = 1.0 / math.tan(fov / 2)
