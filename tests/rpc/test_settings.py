@@ -213,3 +213,18 @@ def test_invalid_json_and_files(tmp_path):
     path.write_text('{"SimMode": "Car"}')
     with pytest.raises(ValueError, match=r"settings.json: SimMode"):
         load_settings(path)
+
+
+@pytest.mark.parametrize(
+    "block,message",
+    [
+        ({"SensorType": 3, "UpdateFrequency": 0}, r"Sensors.s.UpdateFrequency must be a finite number > 0"),
+        ({"SensorType": 3, "EphFinal": -1}, r"Sensors.s.EphFinal must be a finite number >= 0"),
+        ({"SensorType": 2, "GyroBiasStabilityTau": 0}, r"Sensors.s.GyroBiasStabilityTau must be a finite number > 0"),
+        ({"SensorType": 2, "GenerateNoise": 1}, r"Sensors.s.GenerateNoise must be true or false"),
+        ({"SensorType": 6, "Range": "far"}, r"Sensors.s.Range must be a number"),
+    ],
+)
+def test_gnss_imu_and_lidar_blocks_are_checked_by_their_configs(block, message):
+    with pytest.raises(ValueError, match=message):
+        parse_settings(json.dumps({"Vehicles": {"V": {"Sensors": {"s": block}}}}))
