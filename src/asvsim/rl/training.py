@@ -436,8 +436,11 @@ def evaluate(
     worlds: int = 25,
     episodes: int = 10,
     seed: int = 0,
+    quiet: bool = False,
 ) -> dict[str, Any]:
     """Success / collision / timeout rates of `policy` (batched obs -> actions) on held-out worlds.
+
+    A progress bar counts the episodes on a terminal (not with `quiet`, in pipes or in CI).
 
     World k is the PCG seed `EVAL_SEED_BASE + k` (never drawn in training); each world runs
     `episodes` episodes with fresh obstacles (sub-env k seeded with seed + k).
@@ -455,6 +458,9 @@ def evaluate(
     lengths: list[int] = []
     t0 = time.time()
     steps = 0
+    from asvsim.viz.progress import progress_bar
+
+    bar = progress_bar(worlds * episodes, desc="eval", unit="episode", quiet=quiet)
     while np.any(done_count < episodes):
         obs, r, term, trunc, info = venv.step(policy(obs))
         steps += 1
@@ -467,7 +473,9 @@ def evaluate(
                 returns.append(float(ret[i]))
                 lengths.append(int(fin["steps"]))
                 done_count[i] += 1
+                bar.update(1)
             ret[i] = 0.0
+    bar.close()
     total_eps = worlds * episodes
     return {
         "env_id": env_id, "worlds": worlds, "episodes_per_world": episodes, "episodes": total_eps,
@@ -481,11 +489,10 @@ def evaluate(
     }  # fmt: skip
 
 
-def evaluate_checkpoint(
-    path: str | Path, *, worlds: int = 25, episodes: int = 10, seed: int = 0, deterministic: bool = True,
-    device: str = "cpu",
-) -> dict[str, Any]:  # fmt: skip
-    """`evaluate` a saved checkpoint on its own environment id."""
+def checkpoint_policy(
+    path: str | Path, *, deterministic: bool = True, device: str = "cpu"
+) -> tuple[Callable[[np.ndarray], np.ndarray], dict[str, Any]]:
+    """A saved checkpoint as a policy (batched observations (N, O) -> env actions (N, A)) and its metadata."""
     from asvsim.envs.config import config_for
     from asvsim.envs.port_navigation import spaces_for
     from asvsim.rl.sb3 import agent_features, to_env_action
@@ -501,6 +508,15 @@ def evaluate_checkpoint(
         act, _ = model.predict(norm(agent_features(obs, lidar_start)), deterministic=deterministic)
         return to_env_action(env_space, act) if unit else act
 
+    return policy, meta
+
+
+def evaluate_checkpoint(
+    path: str | Path, *, worlds: int = 25, episodes: int = 10, seed: int = 0, deterministic: bool = True,
+    device: str = "cpu",
+) -> dict[str, Any]:  # fmt: skip
+    """`evaluate` a saved checkpoint on its own environment id."""
+    policy, meta = checkpoint_policy(path, deterministic=deterministic, device=device)
     res = evaluate(policy, env_id=meta["env_id"], worlds=worlds, episodes=episodes, seed=seed)
     res.update(checkpoint=str(path), algo=meta["algo"], train_timesteps=meta.get("timesteps"),
                train_wall_s=meta.get("train_wall_s"), deterministic=deterministic)  # fmt: skip
