@@ -18,7 +18,7 @@ asvsim/ShipSim-v0                       the original repository's `ship-sim-v0` 
     venv = gym.make_vec("asvsim/PortNavigation-v0", num_envs=64, vectorization_mode="vector_entry_point")
 
 `make_vec(..., vectorization_mode="vector_entry_point")` gives `PortNavigationVectorEnv`, the
-native numpy batch; "sync" / "async" wrap single environments as usual.
+native batch (the world core with N worlds); "sync" / "async" wrap single environments as usual.
 """
 
 from __future__ import annotations

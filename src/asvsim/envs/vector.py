@@ -1,4 +1,4 @@
-"""`PortNavigationVectorEnv`: N port-navigation environments stepped as one numpy batch.
+"""`PortNavigationVectorEnv`: N port-navigation environments stepped as one batch of the world core.
 
 Gymnasium `VectorEnv` API (`asvsim/PortNavigation-v0` via `gymnasium.make_vec(...,
 vectorization_mode="vector_entry_point")`), same-step autoreset: when an episode ends, `step`
@@ -149,6 +149,7 @@ class PortNavigationVectorEnv(VectorEnv):
         self._tr_ztop = np.zeros((n, T))
         self._tr_zbot = np.zeros((n, T))
         self._edges: dict[str, np.ndarray] | None = None  # static LiDAR edges of the current worlds
+        self._buf = (np.empty(0), np.empty(0))  # LiDAR crossing buffers, reused every step
         self._has_reset = False
 
     def _per_env_seeds(self, world_seeds: Any) -> list[tuple[int, ...] | None]:
@@ -240,70 +241,65 @@ class PortNavigationVectorEnv(VectorEnv):
         return {"world_seed": ws, "_world_seed": mask}
 
     # ------------------------------------------------------------------ observation
-    def _static_edges(self) -> dict[str, np.ndarray]:
-        """Quay edges of every env's world, concatenated (rebuilt when a world changes)."""
-        if self._edges is None:
-            out: dict[str, np.ndarray] = {}
-            for side in ("in", "out"):
-                ps = [getattr(self._static[i], f"p_{side}") for i in range(self.num_envs)]
-                out[f"p_{side}"] = np.concatenate(ps)
-                out[f"q_{side}"] = np.concatenate([getattr(self._static[i], f"q_{side}") for i in range(self.num_envs)])
-                out[f"env_{side}"] = np.repeat(np.arange(self.num_envs), [len(p) for p in ps])
-                out[f"slot_{side}"] = np.zeros(len(out[f"env_{side}"]), np.int64)
-            out["z_top"] = np.array([[self._static[i].z_top] for i in range(self.num_envs)])
-            out["z_bottom"] = np.array([[self._static[i].z_bottom] for i in range(self.num_envs)])
+    def _static_edges(self, rows: np.ndarray) -> dict[str, np.ndarray]:
+        """Quay edges of the worlds of `rows` (all envs: cached until a world changes).
+
+        Slot 0 is the water outline (a ray enters the quay there), slot T + 1 the quay's outer
+        edge (it leaves it there); the traffic takes slots 1..T."""
+        full = len(rows) == self.num_envs
+        if full and self._edges is not None:
+            return self._edges
+        T = self._n_traffic
+        ps, qs, envs, slots = [], [], [], []
+        for j, i in enumerate(rows):
+            sw = self._static[i]
+            for p, q, slot in ((sw.p_in, sw.q_in, 0), (sw.p_out, sw.q_out, T + 1)):
+                ps.append(p)
+                qs.append(q)
+                envs.append(np.full(len(p), j, np.int64))
+                slots.append(np.full(len(p), slot, np.int64))
+        out = {
+            "p": np.concatenate(ps), "q": np.concatenate(qs), "env": np.concatenate(envs),
+            "slot": np.concatenate(slots), "z_top": np.array([self._static[i].z_top for i in rows]),
+            "z_bottom": np.array([self._static[i].z_bottom for i in rows]),
+        }  # fmt: skip
+        if full:
             self._edges = out
-        return self._edges
+        return out
 
     def _lidar_sectors(self, rows: np.ndarray) -> np.ndarray:
         n = len(rows)
         eta = self._core.x[rows, 0:3]
         origin = eta[:, 0:2]
         psi = eta[:, 2]
-        lid = self._lidar
-        # Static quay: entry through the water outline (slot 0), exit through the outer edge (slot 1).
-        if n == self.num_envs:
-            e = self._static_edges()
-            t_in, _ = lid.crossings(origin, psi, e["p_in"], e["q_in"], e["env_in"], e["slot_in"], 1, farthest=False)
-            t_out, _ = lid.crossings(origin, psi, e["p_out"], e["q_out"], e["env_out"], e["slot_out"], 1,
-                                     farthest=False)  # fmt: skip
-            z_top, z_bot = e["z_top"], e["z_bottom"]
-        else:
-            p_in = [self._static[i].p_in for i in rows]
-            env_in = np.repeat(np.arange(n), [len(p) for p in p_in])
-            q_in = np.concatenate([self._static[i].q_in for i in rows])
-            t_in, _ = lid.crossings(origin, psi, np.concatenate(p_in), q_in, env_in, np.zeros(len(env_in), np.int64),
-                                    1, farthest=False)  # fmt: skip
-            p_out = [self._static[i].p_out for i in rows]
-            env_out = np.repeat(np.arange(n), [len(p) for p in p_out])
-            q_out = np.concatenate([self._static[i].q_out for i in rows])
-            t_out, _ = lid.crossings(origin, psi, np.concatenate(p_out), q_out, env_out,
-                                     np.zeros(len(env_out), np.int64), 1, farthest=False)  # fmt: skip
-            z_top = np.array([[self._static[i].z_top] for i in rows])
-            z_bot = np.array([[self._static[i].z_bottom] for i in rows])
-        tins, touts, ztops, zbots = [t_in], [t_out], [z_top], [z_bot]
+        st = self._static_edges(rows)
         T = self._n_traffic
+        p, q, env, slot = st["p"], st["q"], st["env"], st["slot"]
+        z_top = np.empty((n, T + 1))
+        z_bot = np.empty((n, T + 1))
+        z_top[:, 0], z_bot[:, 0] = st["z_top"], st["z_bottom"]
         if T:
             t = self._core.steps[rows] * self.cfg.physics_dt_s
             tp = self._core.traffic_poses(rows, t)[:, :T]
             ol = self._tr_outline[rows]
             c, s = np.cos(tp[..., 2])[..., None], np.sin(tp[..., 2])[..., None]
-            px = tp[..., 0:1] + c * ol[..., 0] - s * ol[..., 1]
-            py = tp[..., 1:2] + s * ol[..., 0] + c * ol[..., 1]
-            pts = np.stack([px, py], axis=-1)  # (n, T, P, 2)
-            p = pts.reshape(-1, 2)
-            q = np.roll(pts, -1, axis=2).reshape(-1, 2)
-            env = np.repeat(np.arange(n), T * _PAD)
-            slot = np.tile(np.repeat(np.arange(T), _PAD), n)
-            tmin, tmax = lid.crossings(origin, psi, p, q, env, slot, T)
-            tins.append(tmin)
-            touts.append(tmax)
-            ztops.append(self._tr_ztop[rows])
-            zbots.append(self._tr_zbot[rows])
-        ranges = lid.planar_min_ranges(
-            np.concatenate(tins, axis=1), np.concatenate(touts, axis=1),
-            np.concatenate(ztops, axis=1), np.concatenate(zbots, axis=1), self._z0,
-        )  # fmt: skip
+            pts = np.empty((n, T, _PAD, 2))
+            pts[..., 0] = tp[..., 0:1] + c * ol[..., 0] - s * ol[..., 1]
+            pts[..., 1] = tp[..., 1:2] + s * ol[..., 0] + c * ol[..., 1]
+            p = np.concatenate([p, pts.reshape(-1, 2)])
+            q = np.concatenate([q, np.roll(pts, -1, axis=2).reshape(-1, 2)])
+            env = np.concatenate([env, np.repeat(np.arange(n), T * _PAD)])
+            slot = np.concatenate([slot, np.tile(np.repeat(np.arange(1, T + 1), _PAD), n)])
+            z_top[:, 1:], z_bot[:, 1:] = self._tr_ztop[rows], self._tr_zbot[rows]
+        size = n * (T + 2) * self._lidar.unique
+        if self._buf[0].size < size:
+            self._buf = (np.empty(size), np.empty(size))
+        t_min, t_max = self._lidar.crossings(origin, psi, p, q, env, slot, T + 2, out=self._buf)
+        assert t_max is not None
+        # quay: enter at the nearest water-outline crossing, leave at the nearest outer-edge one;
+        # traffic: its nearest and farthest crossings
+        t_max[:, 0] = t_min[:, T + 1]
+        ranges = self._lidar.planar_min_ranges(t_min[:, : T + 1], t_max[:, : T + 1], z_top, z_bot, self._z0)
         return pool_sectors(ranges, self._scan_azimuth, self.cfg.lidar.sectors, self.cfg.lidar.range_m)
 
     def _observe(self, rows: np.ndarray) -> np.ndarray:

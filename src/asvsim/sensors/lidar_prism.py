@@ -163,6 +163,7 @@ class PrismLidar:
         slot: np.ndarray,
         n_slots: int,
         farthest: bool = True,
+        out: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> tuple[np.ndarray, np.ndarray | None]:
         """Nearest and farthest crossing of every (env, slot, azimuth) with the given edges.
 
@@ -172,14 +173,24 @@ class PrismLidar:
             slot: (E,) object slot of each edge (0..n_slots-1).
 
             farthest: also compute t_max (False: None is returned in its place).
+            out: optional float64 buffers (t_min, t_max) of N * n_slots * unique values to fill
+                (saves the allocation in loops; the returned arrays are views of them).
 
         Returns:
             (t_min, t_max): (N, n_slots, unique azimuths) planar distances, m (inf / -inf: none).
         """
         n = len(origin_n)
         u = self.unique
-        t_min = np.full(n * n_slots * u, np.inf)
-        t_max = np.full(n * n_slots * u, -np.inf) if farthest else None
+        size = n * n_slots * u
+        if out is not None and out[0].size >= size and out[1].size >= size:
+            t_min = out[0].reshape(-1)[:size]
+            t_min.fill(np.inf)
+            t_max = out[1].reshape(-1)[:size] if farthest else None
+            if t_max is not None:
+                t_max.fill(-np.inf)
+        else:
+            t_min = np.full(size, np.inf)
+            t_max = np.full(size, -np.inf) if farthest else None
 
         def shaped() -> tuple[np.ndarray, np.ndarray | None]:
             return t_min.reshape(n, n_slots, u), None if t_max is None else t_max.reshape(n, n_slots, u)
