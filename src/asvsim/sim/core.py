@@ -44,7 +44,16 @@ from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
 from asvsim.sim.contacts import detect_contacts, screen_contacts
 from asvsim.sim.types import CollisionInfo
 from asvsim.world.collision import StaticCollider
-from asvsim.world.scene import Bathymetry, Scene, hull_footprint
+from asvsim.world.scene import (
+    Bathymetry,
+    Scene,
+    SceneObject,
+    SemanticClass,
+    TriangleMesh,
+    extrude,
+    hull_footprint,
+    hull_mesh,
+)
 from asvsim.world.traffic import TrafficObject
 
 #: longest stretch integrated in one call before the contact screen, s.
@@ -325,6 +334,48 @@ class WorldCore:
         start = w.scene.next_instance_id
         names = list(self.vessel_names) + [o.name for o in self.traffic[b]]
         return {nm: start + k for k, nm in enumerate(names)}
+
+    def dynamic_objects(self, b: int) -> tuple[SceneObject, ...]:
+        """World b's vessels then traffic as SceneObjects at their current poses (instance ids
+        from `dynamic_ids`; index i matches `object_index == len(scene.objects) + i` of
+        `dynamic_meshes`)."""
+        t = self.time_s(b)
+        ids = self.dynamic_ids(b)
+        out = []
+        for v, name in enumerate(self.vessel_names):
+            vs = self.vessel(self.slot(b, v))
+            out.append(SceneObject(ids[name], name, SemanticClass.VESSEL, vs.hull(self.x[self.slot(b, v), 0:3]),
+                                   -vs.air_draft_m, vs.draft_m, static=False))  # fmt: skip
+        for o in self.traffic[b]:
+            fp = o.footprint_at_pose(self.traffic_pose(b, o, t))
+            out.append(SceneObject(ids[o.name], o.name, o.semantic, fp, -o.height_m, o.draft_m, static=False))
+        return tuple(out)
+
+    def dynamic_meshes(self, b: int, exclude: str | Sequence[str] | None = None) -> TriangleMesh:
+        """Meshes of world b's vessels and traffic now; object_index continues after the scene's
+        objects (vessels first), so it indexes `scene.objects + dynamic_objects(b)`."""
+        skip = {exclude} if isinstance(exclude, str) else set(exclude or ())
+        w = self.worlds[b]
+        assert w is not None
+        base = len(w.scene.objects)
+        t = self.time_s(b)
+        V = self.n_vessels
+        meshes = []
+        for v, name in enumerate(self.vessel_names):
+            if name in skip:
+                continue
+            vs = self.vessel(self.slot(b, v))
+            eta = self.x[self.slot(b, v), 0:3]
+            meshes.append(hull_mesh(vs.length_m, vs.beam_m, vs.air_draft_m, eta, vs.draft_m, base + v))
+        for k, o in enumerate(self.traffic[b], start=V):
+            if o.name in skip:
+                continue
+            if o.is_buoy:
+                meshes.append(extrude(o.footprint_at(t), -o.height_m, o.draft_m, base + k))
+            else:
+                eta_o = self.traffic_pose(b, o, t)
+                meshes.append(hull_mesh(o.length_m, o.beam_m, o.height_m, eta_o, o.draft_m, base + k))
+        return TriangleMesh.concatenate(meshes)
 
     # ------------------------------------------------------------------ state
     def reset_world(self, b: int, eta0_n: np.ndarray) -> None:

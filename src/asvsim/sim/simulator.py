@@ -66,7 +66,7 @@ from asvsim.sim.sensor_protocol import Sensor, SimulatorView, StatefulSensor
 from asvsim.sim.types import CollisionInfo, VesselState
 from asvsim.vessels import get_vessel
 from asvsim.world.pcg import PortChannel
-from asvsim.world.scene import Scene, SceneObject, SemanticClass, TriangleMesh, extrude, hull_mesh
+from asvsim.world.scene import Scene, SceneObject, TriangleMesh
 from asvsim.world.traffic import TrafficConfig, TrafficObject, spawn_traffic
 
 __all__ = ["CollisionInfo", "Sensor", "SimSnapshot", "Simulator", "SimulatorView", "VesselState"]
@@ -487,19 +487,7 @@ class Simulator:
 
         Instance ids continue after the scene's; `all_objects()[i]` matches `object_index == i` of
         `scene.static_mesh()` and `dynamic_meshes()` together."""
-        t = self.time_s
-        ids = self._dynamic_ids()
-        core = self._core
-        out = []
-        for k, n in enumerate(self._order):
-            vs = core.vessel(k)
-            out.append(SceneObject(ids[n], n, SemanticClass.VESSEL, vs.hull(core.x[k, 0:3]), -vs.air_draft_m,
-                                   vs.draft_m, static=False))  # fmt: skip
-        for o in self.traffic:
-            fp = o.footprint_at_pose(core.traffic_pose(0, o, t))
-            out.append(SceneObject(ids[o.name], o.name, o.semantic, fp, -o.height_m, o.draft_m,
-                                   static=False))  # fmt: skip
-        return tuple(out)
+        return self._core.dynamic_objects(0)
 
     def all_objects(self) -> tuple[SceneObject, ...]:
         """`scene.objects` followed by `dynamic_objects()`."""
@@ -507,25 +495,7 @@ class Simulator:
 
     def dynamic_meshes(self, exclude: str | Sequence[str] | None = None) -> TriangleMesh:
         """Meshes of vessels and traffic at their current poses (object_index into `all_objects()`)."""
-        skip = {exclude} if isinstance(exclude, str) else set(exclude or ())
-        base = len(self._scene.objects)
-        meshes = []
-        t = self.time_s
-        core = self._core
-        for k, n in enumerate(self._order):
-            if n in skip:
-                continue
-            vs = core.vessel(k)
-            meshes.append(hull_mesh(vs.length_m, vs.beam_m, vs.air_draft_m, core.x[k, 0:3], vs.draft_m, base + k))
-        for k, o in enumerate(self.traffic, start=len(self._order)):
-            if o.name in skip:
-                continue
-            if o.is_buoy:
-                meshes.append(extrude(o.footprint_at(t), -o.height_m, o.draft_m, base + k))
-            else:
-                eta_o = core.traffic_pose(0, o, t)
-                meshes.append(hull_mesh(o.length_m, o.beam_m, o.height_m, eta_o, o.draft_m, base + k))
-        return TriangleMesh.concatenate(meshes)
+        return self._core.dynamic_meshes(0, exclude)
 
     # ------------------------------------------------------------------ reset / snapshot
     def reset(self, seed: int | None = None) -> None:
