@@ -61,6 +61,7 @@ from asvsim.datasets.io import (
 from asvsim.datasets.merge import write_coco, write_nav_csv
 from asvsim.datasets.scenarios import load_scenario
 from asvsim.datasets.workers import MAX_WORKERS, connect_ray, count_done, run_local, run_ray, todo_chunks
+from asvsim.dynamics import VesselDynamics
 from asvsim.sensors.camera import (
     SEG_OBJECT_OFFSET,
     CameraConfig,
@@ -72,7 +73,9 @@ from asvsim.sensors.camera import (
 )
 from asvsim.sensors.camera_labels import Box3D, box3d_corners, box3d_from_mesh, boxes_from_ids, project_points
 from asvsim.sensors.camera_render import Lighting
-from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh
+from asvsim.sim.core import VesselSlot, WorldCore, WorldStatic
+from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
+from asvsim.world.traffic import TrafficObject
 
 FORMAT = "asvsim-dataset/1"
 POSE_MODES = ("random", "path")
@@ -224,10 +227,12 @@ def _sample_in(poly, rng: np.random.Generator, tries: int = 200) -> np.ndarray |
     return None
 
 
-def _hull_polygon(length: float, beam: float, eta: np.ndarray) -> Polygon:
-    c, s = math.cos(eta[2]), math.sin(eta[2])
-    box = np.array([[0.5, 0.5], [0.5, -0.5], [-0.5, -0.5], [-0.5, 0.5]]) * [length, beam]
-    return Polygon(np.c_[eta[0] + c * box[:, 0] - s * box[:, 1], eta[1] + s * box[:, 0] + c * box[:, 1]])
+def _traffic_object(
+    name: str, length: float, beam: float, height: float, draft: float, eta: np.ndarray
+) -> TrafficObject:
+    """A traffic vessel standing at pose eta (x, y, psi) for one frame."""
+    return TrafficObject(name=name, semantic=SemanticClass.VESSEL, motion="static", eta0_n=np.asarray(eta, float),
+                         speed_mps=0.0, length_m=length, beam_m=beam, height_m=height, draft_m=draft)  # fmt: skip
 
 
 class DatasetWorld:
@@ -279,10 +284,17 @@ class DatasetWorld:
         self.scene = scene
         n = len(scene.objects)
         self.ego_index = n
-        ego = SceneObject(n, cfg.vessel, SemanticClass.VESSEL, static=False)
-        traffic = [
-            SceneObject(n + 1 + j, f"Vessel_{j:02d}", SemanticClass.VESSEL, static=False) for j in range(cfg.traffic)
-        ]
+        # The frame's world is the simulator's world core (one world, the ego its vessel, the frame's
+        # traffic its traffic): hulls, object ids and meshes come from there.
+        self.core = WorldCore(1, [cfg.vessel], physics_dt=0.01)
+        self.core.set_world(0, WorldStatic.of(scene))
+        self.core.set_vessel(0, 0, VesselSlot(cfg.vessel, VesselDynamics(vp), self.ego_height))
+        self.core.reset_world(0, np.zeros((1, 3)))
+        self._traffic_names = [f"Vessel_{j:02d}" for j in range(cfg.traffic)]
+        self._set_frame(np.zeros(3), [None] * cfg.traffic)
+        ids = self.core.dynamic_ids(0)
+        ego = SceneObject(ids[cfg.vessel], cfg.vessel, SemanticClass.VESSEL, static=False)
+        traffic = [SceneObject(ids[nm], nm, SemanticClass.VESSEL, static=False) for nm in self._traffic_names]
         self.objects: list[SceneObject] = list(scene.objects) + [ego] + traffic
         self.static_mesh = scene.static_mesh()
         self.free_water = scene.free_water(0.0)
@@ -368,7 +380,7 @@ class DatasetWorld:
         """Traffic vessels of a frame, placed in the camera's view (None: no room found)."""
         cfg = self.cfg
         out: list[Traffic | None] = []
-        taken = [_hull_polygon(self.ego_length, self.ego_beam, ego).buffer(2.0)]
+        taken = [Polygon(self.core.vessel(0).hull(ego)).buffer(2.0)]
         cam_heading = ego[2] + self.camera.rpy_rad[2]
         half_fov = math.radians(cfg.fov_deg) * 0.45
         for _ in range(cfg.traffic):
@@ -384,7 +396,7 @@ class DatasetWorld:
                     rng.choice([0.0, math.pi]) + rng.normal(0.0, 0.2) if _try % 2 else rng.uniform(-math.pi, math.pi)
                 )
                 eta = np.array([ego[0] + r * math.cos(b), ego[1] + r * math.sin(b), math.remainder(psi, 2 * math.pi)])
-                poly = _hull_polygon(length, beam, eta)
+                poly = Polygon(_traffic_object("", length, beam, 1.0, 1.0, eta).footprint_at_pose(eta))
                 if self.free_water.contains(poly) and not any(poly.intersects(t) for t in taken):
                     taken.append(poly.buffer(1.0))
                     placed = Traffic(length, beam, height, 0.1 * length**0.8, tuple(float(x) for x in eta))
@@ -392,15 +404,24 @@ class DatasetWorld:
             out.append(placed)
         return out
 
+    def _set_frame(self, ego: np.ndarray, traffic: Sequence[Traffic | None]) -> list[str]:
+        """Put the frame's ego pose and traffic into the core; returns the names of the traffic
+        slots left empty (kept in place, at the ego, so that object indices stay fixed)."""
+        self.core.x[0, 0:3] = ego
+        objs, empty = [], []
+        for name, t in zip(self._traffic_names, traffic, strict=True):
+            if t is None:
+                empty.append(name)
+                objs.append(_traffic_object(name, 1.0, 1.0, 1.0, 0.1, np.asarray(ego, float)))
+            else:
+                objs.append(_traffic_object(name, t.length_m, t.beam_m, t.height_m, t.draft_m, np.asarray(t.eta_n)))
+        self.core.set_traffic(0, objs)
+        return empty
+
     def dynamic_mesh(self, ego: np.ndarray, traffic: Sequence[Traffic | None]) -> TriangleMesh:
-        """Hull meshes of the ego and the traffic (object indices into `objects`)."""
-        meshes = [hull_mesh(self.ego_length, self.ego_beam, self.ego_height, ego, self.ego_draft, self.ego_index)]
-        for j, t in enumerate(traffic):
-            if t is not None:
-                meshes.append(
-                    hull_mesh(t.length_m, t.beam_m, t.height_m, np.asarray(t.eta_n), t.draft_m, self.ego_index + 1 + j)
-                )
-        return TriangleMesh.concatenate(meshes)
+        """Hull meshes of the ego and the traffic (object indices into `objects`), from the core."""
+        empty = self._set_frame(ego, traffic)
+        return self.core.dynamic_meshes(0, exclude=empty)
 
     # --- making a frame ---------------------------------------------------------------------
     def make_frame(self, k: int) -> dict[str, bytes]:
