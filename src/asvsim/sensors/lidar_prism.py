@@ -144,6 +144,7 @@ class PrismLidar:
                 s_out.append(np.full(len(r), k))
         p, q, s = np.concatenate(p_in), np.concatenate(q_in), np.concatenate(s_in)
         t_in, t_far = self.crossings(origin, psi, p, q, np.zeros(len(p), np.int64), s, n)
+        assert t_far is not None
         if p_out:
             po, qo, so = np.concatenate(p_out), np.concatenate(q_out), np.concatenate(s_out)
             t_exit, _ = self.crossings(origin, psi, po, qo, np.zeros(len(po), np.int64), so, n, farthest=False)

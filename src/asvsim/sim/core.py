@@ -263,7 +263,7 @@ class WorldCore:
             if o.name in old and old[o.name][0].shape[1] == dyn.state_size:
                 x = old[o.name][0][old[o.name][1]].copy()
             else:
-                x = dyn.initial_state(1, eta_n=o.eta0_n, nu_b=[o.speed_mps, 0.0, 0.0])[0]
+                x = dyn.initial_state(1, eta_n=o.eta0_n, nu_b=np.array([o.speed_mps, 0.0, 0.0]))[0]
             groups.setdefault(o.model_type, []).append((o.name, x, o.model_thrust))
         npcs: dict[str, list] = {}
         for vtype, items in groups.items():
@@ -522,9 +522,9 @@ class WorldCore:
             if not self.npc[b]:
                 continue
             t = self.time_s(int(b))
-            for vtype, g in self.npc[b].items():
+            for vtype, npc in self.npc[b].items():
                 dyn = self._npc_dyn[vtype]
-                g[0] = dyn.step(g[0], g[1], g[2], self._npc_env(int(b), dyn, g[0]), dt, t, nsteps=nsteps)
+                npc[0] = dyn.step(npc[0], npc[1], npc[2], self._npc_env(int(b), dyn, npc[0]), dt, t, nsteps=nsteps)
 
     def _integrate_by_clock(self, g: _Group, rows: np.ndarray, nsteps: int) -> None:
         """asvsim mode reads the time (gusts): rows of worlds at different clocks step apart."""

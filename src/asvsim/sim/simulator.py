@@ -540,7 +540,7 @@ class Simulator:
     def snapshot(self) -> SimSnapshot:
         """The full state (clock, vessels, commands, disturbances, collisions, traffic, RNG)."""
         return SimSnapshot(
-            self._core.get_state(), dict(self._dist), copy.deepcopy(self._rng.bit_generator.state),
+            self._core.get_state(), dict(self._dist), copy.deepcopy(dict(self._rng.bit_generator.state)),
             dict(self._sensor_due),
             {
                 (v, n): sensor.get_state()
