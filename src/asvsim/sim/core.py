@@ -58,6 +58,7 @@ from asvsim.world.traffic import TrafficObject
 
 #: longest stretch integrated in one call before the contact screen, s.
 MAX_CHUNK_S = 0.25
+_BACKOFF_CHUNKS = 3
 DIST_FIELDS = ("current_speed_mps", "current_dir_rad", "wind_speed_mps", "wind_dir_rad", "wind_force_n",
                "wind_force_dir_rad")  # fmt: skip
 
@@ -151,6 +152,7 @@ class WorldCore:
         self._tr_dirty = True
         self.clear_geom: list[shapely.Geometry | None] = [None] * n
         self._chunkable = np.zeros(B, bool)
+        self._backoff = np.zeros(B, np.int64)  # chunks a world still steps one by one after a near screen
         # state
         self.x = np.zeros((n, 6))
         self.thrust = np.zeros((n, 0))
@@ -570,14 +572,23 @@ class WorldCore:
 
     def _chunk_step(self, k: int) -> None:
         V = self.n_vessels
-        chunk_w = np.flatnonzero(self._chunkable)
-        slow_w = np.flatnonzero(~self._chunkable)
+        # A world found near an obstacle steps one by one for the next few chunks before it tries
+        # a fused chunk again (in a lasting contact every attempt would be undone).
+        fused = self._chunkable & (self._backoff == 0)
+        self._backoff[self._backoff > 0] -= 1
+        chunk_w = np.flatnonzero(fused)
+        slow_w = np.flatnonzero(~fused)
+        if len(chunk_w) == 0:
+            for _ in range(k):
+                self._single_step(None)
+            return
         x0 = self.x.copy()
         steps0 = self.steps.copy()
         budget0, last0 = self.budget.copy(), self.last_xy.copy()
         self._integrate(None if len(slow_w) == 0 else chunk_w, k)
         self.steps[chunk_w] += k
         near_w = screen_contacts(self, chunk_w, x0, steps0, k)
+        self._backoff[near_w] = _BACKOFF_CHUNKS
         redo = np.union1d(near_w, slow_w).astype(np.int64)
         if len(near_w):
             rows = (near_w[:, None] * V + np.arange(V)[None, :]).ravel()
