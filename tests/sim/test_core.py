@@ -133,3 +133,19 @@ def test_attach_sensor_needs_the_sensor_protocol():
     with pytest.raises(ValueError, match="sensor_protocol.Sensor"):
         sim.attach_sensor("ego", NoUpdate())  # type: ignore[arg-type]
     assert sim.sensors("ego") == {}
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "message"),
+    [
+        ({"n_worlds": 0}, "n_worlds"),
+        ({"vessel_names": ["a", "a"]}, "vessel_names"),
+        ({"physics_dt": 0.0}, "physics_dt"),
+        ({"mode": "fast"}, "mode"),
+        ({"collision_response": "bounce"}, "collision_response"),
+    ],
+)
+def test_core_rejects_bad_settings_naming_the_field(kwargs, message):
+    args = {"n_worlds": 2, "vessel_names": ["ego"], "physics_dt": 0.05, **kwargs}
+    with pytest.raises(ValueError, match=message):
+        WorldCore(args.pop("n_worlds"), args.pop("vessel_names"), **args)

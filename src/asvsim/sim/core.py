@@ -133,6 +133,16 @@ class WorldCore:
         mode: PhysicsMode = "paper",
         collision_response: str = "stop",
     ) -> None:
+        if isinstance(n_worlds, bool) or not isinstance(n_worlds, (int, np.integer)) or n_worlds < 1:
+            raise ValueError(f"n_worlds: must be an integer >= 1, got {n_worlds!r}")
+        if not vessel_names or len(set(vessel_names)) != len(vessel_names):
+            raise ValueError(f"vessel_names: need at least one, all different, got {list(vessel_names)}")
+        if not (math.isfinite(physics_dt) and physics_dt > 0):
+            raise ValueError(f"physics_dt: must be > 0 s, got {physics_dt!r}")
+        if mode not in ("paper", "asvsim"):
+            raise ValueError(f"mode: must be 'paper' or 'asvsim', got {mode!r}")
+        if collision_response not in ("stop", "none"):
+            raise ValueError(f"collision_response: must be 'stop' or 'none', got {collision_response!r}")
         self.n_worlds = int(n_worlds)
         self.vessel_names = tuple(vessel_names)
         self.n_vessels = len(self.vessel_names)
