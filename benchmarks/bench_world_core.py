@@ -8,8 +8,9 @@ is shared, so the best is the least disturbed). Figures:
 
 * `vector_env_64_steps_per_s`: `PortNavigationVectorEnv(64)`, paper LiDAR (3,600 rays), env-steps/s;
 * `single_env_steps_per_s`: `PortNavigationEnv` (Simulator + Embree LiDAR), steps/s;
-* `sim_steps_per_s_step2000`: `Simulator.step(2000)` in pcg_port (1 vessel, 6 traffic), physics steps/s;
-* `sim_steps_per_s_step1`: the same one `step()` call per physics step;
+* `sim_steps_per_s_step2000`: one `Simulator.step(2000)` in pcg_port (1 vessel, 6 traffic) after 10
+  steps, physics steps/s (as `asvsim bench world`; best of 3 fresh simulators);
+* `sim_steps_per_s_step1`: the same 2,000 steps as one `step()` call each;
 * `dynamics_batch_1`: one-vessel `VesselDynamics.step` calls per second (validated commands).
 """
 
@@ -26,18 +27,19 @@ from pathlib import Path
 SNIPPETS = {
     "vector_env_64_steps_per_s": "from asvsim.envs.bench import _vector_env_rate as f; r = f(64, S)",
     "single_env_steps_per_s": "from asvsim.envs.bench import _single_env_rate as f; r = f(S)",
+    # Fixed work (the same 2,000 steps from the same start, as `asvsim bench world`): a time-bounded
+    # loop would let the faster code sail further, into the quay, where contacts make steps slower.
     "sim_steps_per_s_step2000": (
-        "import time\nfrom asvsim.sim import Simulator\nsim = Simulator.from_scenario('pcg_port', seed=0)\n"
-        "n0 = sim.vessel_names[0]; sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n"
-        "k = 0; t0 = time.perf_counter()\nwhile time.perf_counter() - t0 < S:\n    sim.step(2000); k += 2000\n"
-        "r = k / (time.perf_counter() - t0)"
+        "import time\nfrom asvsim.sim import Simulator\nr = 0.0\nfor _ in range(3):\n"
+        "    sim = Simulator.from_scenario('pcg_port', seed=0)\n    n0 = sim.vessel_names[0]\n"
+        "    sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n"
+        "    t0 = time.perf_counter(); sim.step(2000); r = max(r, 2000 / (time.perf_counter() - t0))"
     ),
     "sim_steps_per_s_step1": (
-        "import time\nfrom asvsim.sim import Simulator\nsim = Simulator.from_scenario('pcg_port', seed=0)\n"
-        "n0 = sim.vessel_names[0]; sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n"
-        "k = 0; t0 = time.perf_counter()\nwhile time.perf_counter() - t0 < S:\n"
-        "    for _ in range(200):\n        sim.step()\n    k += 200\n"
-        "r = k / (time.perf_counter() - t0)"
+        "import time\nfrom asvsim.sim import Simulator\nr = 0.0\nfor _ in range(3):\n"
+        "    sim = Simulator.from_scenario('pcg_port', seed=0)\n    n0 = sim.vessel_names[0]\n"
+        "    sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n    t0 = time.perf_counter()\n"
+        "    for _ in range(2000):\n        sim.step()\n    r = max(r, 2000 / (time.perf_counter() - t0))"
     ),
     "dynamics_batch_1": (
         "from asvsim.cli.bench_dynamics import _rate\nfrom asvsim.dynamics import VesselDynamics\n"

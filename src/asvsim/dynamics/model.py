@@ -319,12 +319,14 @@ class VesselDynamics:
 
     def step(self, x: np.ndarray, thrust: np.ndarray, angle: np.ndarray, env: Disturbances = CALM,
              dt: float = 0.01, t: float = 0.0, nsteps: int = 1, integrator: str | None = None,
-             validate: bool = True) -> np.ndarray:
+             validate: bool = True, out: np.ndarray | None = None) -> np.ndarray:
         """Advance the batch by `nsteps` fixed steps of `dt` seconds with constant commands.
 
         Returns a new array; `x` is left unchanged (also when a ValueError rejects the input).
         validate=False skips the range checks of the commands (for callers such as the Simulator
         that validated them when they were set); they must then be (N, K) arrays.
+        out: a C-contiguous float64 array of x's shape to write the result into and return (it may
+        be x itself: the state is then advanced in place, without copies).
         """
         if not (math.isfinite(dt) and dt > 0):
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
@@ -334,7 +336,13 @@ class VesselDynamics:
         if method is None:
             raise ValueError(f"integrator must be one of {', '.join(INTEGRATORS)}, got {integrator!r}")
         cmd, packed, shallow = self._prepare(x, thrust, angle, env, validate)
-        out = np.array(x, dtype=np.float64, order="C", copy=True)
+        if out is None:
+            out = np.array(x, dtype=np.float64, order="C", copy=True)
+        else:
+            if out.shape != x.shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+                raise ValueError(f"out must be a C-contiguous float64 array of shape {x.shape}")
+            if out is not x:
+                out[:] = x
         integrate_batch(self._model, method, out, cmd, packed, self._M, self._Minv, self._damp, self._thr,
                         self._geo, self._coef, float(t), float(dt), int(nsteps), self._original, shallow,
                         not (self._original and self._model == MODEL_FOSSEN))

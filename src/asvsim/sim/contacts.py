@@ -42,8 +42,9 @@ def screen_contacts(core: WorldCore, worlds: np.ndarray, x0: np.ndarray, steps0:
     radius = core.radius[rows]
     near = np.zeros(len(rows), bool)
     # static world: the clearance budget, else the distance from the start point
-    moved = np.hypot(p1[:, 0] - core.last_xy[rows, 0], p1[:, 1] - core.last_xy[rows, 1])
-    ok = core.budget[rows] - moved - _MARGIN_M > 0.0
+    budget = np.array(core.budget)[rows]
+    moved = np.hypot(p1[:, 0] - np.array(core.last_x)[rows], p1[:, 1] - np.array(core.last_y)[rows])
+    ok = budget - moved - _MARGIN_M > 0.0
     need = np.flatnonzero(~ok)
     if len(need):
         geoms = [core.clear_geom[int(s)] for s in rows[need]]
@@ -54,11 +55,11 @@ def screen_contacts(core: WorldCore, worlds: np.ndarray, x0: np.ndarray, steps0:
             clear[have] = shapely.distance(gi, shapely.points(p0[need[have]]))
         clear = clear - radius[need]
         fine = clear - travel[need] - _MARGIN_M > 0.05
-        core.budget[rows[need[fine]]] = np.minimum(clear[fine], 1e300) - travel[need[fine]]
+        budget[need[fine]] = clear[fine] - travel[need[fine]]
         near[need[~fine]] = True
-    okr = rows[ok]
-    core.budget[okr] -= moved[ok]
-    core.last_xy[rows] = p1
+    budget[ok] -= moved[ok]
+    for r, bud, x, y in zip(rows.tolist(), budget.tolist(), p1[:, 0].tolist(), p1[:, 1].tolist(), strict=True):
+        core.budget[r], core.last_x[r], core.last_y[r] = bud, x, y
     # traffic
     tr = core.traffic_arrays()
     if tr["valid"].shape[1]:
@@ -100,7 +101,7 @@ def detect_contacts(core: WorldCore, b: int, before: np.ndarray) -> None:
             hulls[v] = slots[v].hull(poses[v])
         return hulls[v]
 
-    traffic_now = [(o, core.traffic_pose(b, o, t)) for o in core.traffic[b]]
+    traffic_now = [(o, o.pose_at(t) if o.motion != "model" else core.traffic_pose(b, o, t)) for o in core.traffic[b]]
     ids: dict[str, int] | None = None
     deep = w.const_depth is not None
     for v in range(V):
@@ -110,17 +111,18 @@ def detect_contacts(core: WorldCore, b: int, before: np.ndarray) -> None:
         # Static world, broad phase: a vessel whose centre was `budget` metres further from
         # every obstacle than its hull radius cannot touch one before moving that far.
         pos = poses[v][:2]
-        last = core.last_xy[s]
-        moved = math.hypot(pos[0] - last[0], pos[1] - last[1])
-        last[0], last[1] = float(pos[0]), float(pos[1])
-        core.budget[s] -= moved
-        if core.budget[s] <= 0.0:
+        px, py = float(pos[0]), float(pos[1])
+        moved = math.hypot(px - core.last_x[s], py - core.last_y[s])
+        core.last_x[s], core.last_y[s] = px, py
+        budget = core.budget[s] - moved
+        if budget <= 0.0:
             clear = w.collider.clearance(pos, vs.air_draft_m, vs.draft_m) - vs.radius_m
             if clear > 0.05:
-                core.budget[s] = clear
+                budget = clear
             else:
-                core.budget[s] = 0.0
+                budget = 0.0
                 contact = w.collider.check(hull(v), vs.air_draft_m, vs.draft_m)
+        core.budget[s] = budget
         hull_poly = None
         for o, eta_o in traffic_now:
             if contact is not None:

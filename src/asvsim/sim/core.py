@@ -13,7 +13,7 @@ State (arrays with a leading batch axis over the B x V vessel slots, slot s = b 
     steps (B,)            physics steps since the world's reset (clock: steps x physics_dt)
     dist (BV, 6)          current speed, dir, wind speed, dir, wind force, force dir (SI, rad)
     info (BV) / hit (BV,) latched `CollisionInfo` and "a contact since the last clear"
-    budget, last_xy       broad-phase memory (distance a hull may move before it can touch land)
+    budget, last_x/_y     broad-phase memory (distance a hull may move before it can touch land)
     npc[b]                model-driven traffic states
 
 `WorldCore.step(n)` advances every world n physics steps (RK4 at physics_dt): it integrates the
@@ -113,6 +113,7 @@ class _Group:
         contiguous = len(rows) > 0 and bool(np.all(np.diff(rows) == 1))
         self.index: slice | np.ndarray = slice(int(rows[0]), int(rows[-1]) + 1) if contiguous else rows
         self.env: tuple[int, Disturbances] | None = None
+        self.views: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
 
 class WorldCore:
@@ -147,6 +148,7 @@ class WorldCore:
         self.vessel_names = tuple(vessel_names)
         self.n_vessels = len(self.vessel_names)
         self.physics_dt = float(physics_dt)
+        self._chunk = max(1, int(MAX_CHUNK_S / self.physics_dt + 1e-9))
         self.mode: PhysicsMode = mode
         self.collision_response = collision_response
         B, V = self.n_worlds, self.n_vessels
@@ -172,9 +174,12 @@ class WorldCore:
         self._dist_version = 0
         self.info: list[CollisionInfo] = [CollisionInfo() for _ in range(n)]
         self.hit = np.zeros(n, bool)
-        self.budget = np.zeros(n)
-        self.last_xy = np.zeros((n, 2))
+        # broad-phase memory per slot (Python floats: read and written every step one by one)
+        self.budget: list[float] = [0.0] * n
+        self.last_x: list[float] = [0.0] * n
+        self.last_y: list[float] = [0.0] * n
         self.npc: list[dict[str, list]] = [{} for _ in range(B)]
+        self._has_npc = False
         self.radius = np.zeros(n)
         self._slot_depth = np.full(n, np.nan)  # constant depth of each slot's world (nan: bathymetry)
 
@@ -200,10 +205,12 @@ class WorldCore:
             S, K = vessel.dyn.state_size, vessel.dyn.n_thrusters
             if S > self.x.shape[1]:
                 self.x = np.hstack([self.x, np.zeros((len(self.x), S - self.x.shape[1]))])
+                self._groups = None
             if K > self.thrust.shape[1]:
                 pad = np.zeros((len(self.x), K - self.thrust.shape[1]))
                 self.thrust = np.hstack([self.thrust, pad])
                 self.angle = np.hstack([self.angle, pad + 0.5])
+                self._groups = None
         self._model_changed(b)
 
     def _model_changed(self, b: int) -> None:
@@ -232,6 +239,9 @@ class WorldCore:
                         continue
                     by.setdefault(id(vs.dyn), (vs.dyn, []))[1].append(self.slot(b, v))
             self._groups = [_Group(dyn, np.array(rows, np.int64)) for dyn, rows in by.values()]
+            for g in self._groups:
+                if isinstance(g.index, slice) and g.S == self.x.shape[1]:  # contiguous views: stepped in place
+                    g.views = (self.x[g.index, : g.S], self.thrust[g.index, : g.K], self.angle[g.index, : g.K])
         return self._groups
 
     def vessel(self, s: int) -> VesselSlot:
@@ -250,6 +260,7 @@ class WorldCore:
         self.traffic[b] = objs
         self._build_npcs(b)
         self._tr_dirty = True
+        self._has_npc = any(self.npc)
         self._model_changed(b)
 
     def npc_dynamics(self, vtype: str) -> VesselDynamics:
@@ -404,19 +415,17 @@ class WorldCore:
             self.angle[s] = 0.5
             self.info[s] = CollisionInfo()
             self.hit[s] = False
-            self.budget[s] = 0.0
-            self.last_xy[s] = 0.0
+            self.budget[s] = self.last_x[s] = self.last_y[s] = 0.0
 
     def set_disturbances(self, s: int, values: Sequence[float]) -> None:
         """Disturbances of slot s (`DIST_FIELDS` order)."""
         self.dist[s] = values
         self._dist_version += 1
 
-    def forget_broad_phase(self, slots: np.ndarray | slice | None = None) -> None:
+    def forget_broad_phase(self, slots: Sequence[int] | None = None) -> None:
         """Clear the static-clearance budgets (after teleports, resets, restores, new scenes)."""
-        idx = slice(None) if slots is None else slots
-        self.budget[idx] = 0.0
-        self.last_xy[idx] = 0.0
+        for s in range(len(self.budget)) if slots is None else slots:
+            self.budget[s] = self.last_x[s] = self.last_y[s] = 0.0
 
     def time_s(self, b: int) -> float:
         """Simulation time of world b, s."""
@@ -451,6 +460,7 @@ class WorldCore:
                 g = self.npc[b][vt]
                 g[0], g[1], g[2] = x.copy(), th.copy(), an.copy()
             self._model_changed(b)
+        self._has_npc = any(self.npc)
         self._tr_dirty = True
         self.forget_broad_phase()
 
@@ -501,6 +511,19 @@ class WorldCore:
         """Advance the vessels (and model traffic) of `worlds` (None = all) by nsteps."""
         V = self.n_vessels
         dt = self.physics_dt
+        if worlds is None and self.n_worlds == 1:  # the Simulator's case: one clock, state views
+            t = int(self.steps[0]) * dt
+            for g in self._groups if self._groups is not None else self.groups():
+                if g.views is not None:
+                    x, th, an = g.views
+                    g.dyn.step(x, th, an, self._env(g), dt, t, nsteps=nsteps, validate=False, out=x)
+                else:
+                    i, S, K = g.index, g.S, g.K
+                    self.x[i, :S] = g.dyn.step(self.x[i, :S], self.thrust[i, :K], self.angle[i, :K], self._env(g), dt,
+                                               t, nsteps=nsteps, validate=False)  # fmt: skip
+            if self._has_npc:
+                self._integrate_npcs(None, nsteps)
+            return
         wmask = None
         if worlds is not None:
             wmask = np.zeros(self.n_worlds, bool)
@@ -530,6 +553,13 @@ class WorldCore:
             S, K = g.S, g.K
             self.x[idx, :S] = g.dyn.step(self.x[idx, :S], self.thrust[idx, :K], self.angle[idx, :K], env, dt, t,
                                          nsteps=nsteps, validate=False)  # fmt: skip
+        self._integrate_npcs(worlds, nsteps)
+
+    def _integrate_npcs(self, worlds: np.ndarray | None, nsteps: int) -> None:
+        """Advance the model-driven traffic of `worlds` (None = all) by nsteps."""
+        if not self._has_npc:
+            return
+        dt = self.physics_dt
         for b in range(self.n_worlds) if worlds is None else worlds:
             if not self.npc[b]:
                 continue
@@ -560,7 +590,10 @@ class WorldCore:
 
     def step(self, nsteps: int = 1) -> None:
         """Advance every world `nsteps` physics steps (contacts tested after each one)."""
-        chunk = max(1, int(MAX_CHUNK_S / self.physics_dt + 1e-9))
+        if nsteps == 1:
+            self._single_step(None)
+            return
+        chunk = self._chunk
         left = int(nsteps)
         while left > 0:
             k = min(chunk, left)
@@ -572,13 +605,20 @@ class WorldCore:
             left -= k
 
     def _single_step(self, worlds: np.ndarray | None) -> None:
-        before = self.x.copy()
+        before = self.x[:, 0:3].copy()
         self._integrate(worlds, 1)
-        ws = range(self.n_worlds) if worlds is None else worlds
-        for b in ws:
-            self.steps[b] += 1
-        for b in ws:
-            detect_contacts(self, int(b), before)
+        if worlds is None:
+            if self.n_worlds == 1:
+                self.steps[0] += 1
+                detect_contacts(self, 0, before)
+                return
+            self.steps += 1
+            for b in range(self.n_worlds):
+                detect_contacts(self, b, before)
+        else:
+            self.steps[worlds] += 1
+            for b in worlds:
+                detect_contacts(self, int(b), before)
 
     def _chunk_step(self, k: int) -> None:
         V = self.n_vessels
@@ -594,7 +634,7 @@ class WorldCore:
             return
         x0 = self.x.copy()
         steps0 = self.steps.copy()
-        budget0, last0 = self.budget.copy(), self.last_xy.copy()
+        memory0 = (list(self.budget), list(self.last_x), list(self.last_y))
         self._integrate(None if len(slow_w) == 0 else chunk_w, k)
         self.steps[chunk_w] += k
         near_w = screen_contacts(self, chunk_w, x0, steps0, k)
@@ -603,8 +643,8 @@ class WorldCore:
         if len(near_w):
             rows = (near_w[:, None] * V + np.arange(V)[None, :]).ravel()
             self.x[rows] = x0[rows]
-            self.budget[rows] = budget0[rows]
-            self.last_xy[rows] = last0[rows]
+            for r in rows.tolist():
+                self.budget[r], self.last_x[r], self.last_y[r] = memory0[0][r], memory0[1][r], memory0[2][r]
             self.steps[near_w] = steps0[near_w]
         if len(redo):
             for _ in range(k):
