@@ -17,7 +17,7 @@ Frames and units: world NED, metres, seconds.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 import shapely
@@ -28,7 +28,7 @@ from asvsim.world.collision import Contact, footprint_contact, grounding_contact
 from asvsim.world.scene import SemanticClass
 
 if TYPE_CHECKING:
-    from asvsim.sim.core import WorldCore
+    from asvsim.sim.core import VesselSlot, WorldCore
 
 _MARGIN_M = 1.0  # extra reach of the screen (path curvature within a chunk)
 
@@ -58,8 +58,8 @@ def screen_contacts(core: WorldCore, worlds: np.ndarray, x0: np.ndarray, steps0:
         budget[need[fine]] = clear[fine] - travel[need[fine]]
         near[need[~fine]] = True
     budget[ok] -= moved[ok]
-    for r, bud, x, y in zip(rows.tolist(), budget.tolist(), p1[:, 0].tolist(), p1[:, 1].tolist(), strict=True):
-        core.budget[r], core.last_x[r], core.last_y[r] = bud, x, y
+    for row, bud, x, y in zip(rows.tolist(), budget.tolist(), p1[:, 0].tolist(), p1[:, 1].tolist(), strict=True):
+        core.budget[row], core.last_x[row], core.last_y[row] = bud, x, y
     # traffic
     tr = core.traffic_arrays()
     if tr["valid"].shape[1]:
@@ -92,7 +92,7 @@ def detect_contacts(core: WorldCore, b: int, before: np.ndarray) -> None:
     assert w is not None
     t = core.time_s(b)
     base = b * V
-    slots = [core.vessel(base + v) for v in range(V)]
+    slots = cast("list[VesselSlot]", core.vessels[b])  # every slot has a model once the world steps
     poses = [core.x[base + v, 0:3] for v in range(V)]  # views: a response is seen by later vessels
     hulls: dict[int, np.ndarray] = {}
 

@@ -466,6 +466,9 @@ class Simulator:
         """Advance `n` physics steps; collisions each step, sensors when due."""
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
             raise ValueError(f"step n: must be an integer >= 1, got {n!r}")
+        if not self._sensor_due:
+            self._core.step(int(n))
+            return
         left = int(n)
         while left > 0:
             j = self._steps_to_next_sensor(left)
