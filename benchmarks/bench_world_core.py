@@ -11,6 +11,8 @@ is shared, so the best is the least disturbed). Figures:
 * `sim_steps_per_s_step2000`: one `Simulator.step(2000)` in pcg_port (1 vessel, 6 traffic) after 10
   steps, physics steps/s (as `asvsim bench world`; best of 3 fresh simulators);
 * `sim_steps_per_s_step1`: the same 2,000 steps as one `step()` call each;
+* `sim_steps_per_s_in_contact`: steps 5,100-7,100 of the same run, one call (the vessel pushes
+  against the quay: a contact every step);
 * `dynamics_batch_1`: one-vessel `VesselDynamics.step` calls per second (validated commands).
 """
 
@@ -40,6 +42,13 @@ SNIPPETS = {
         "    sim = Simulator.from_scenario('pcg_port', seed=0)\n    n0 = sim.vessel_names[0]\n"
         "    sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(10)\n    t0 = time.perf_counter()\n"
         "    for _ in range(2000):\n        sim.step()\n    r = max(r, 2000 / (time.perf_counter() - t0))"
+    ),
+    "sim_steps_per_s_in_contact": (
+        "import time\nfrom asvsim.sim import Simulator\nr = 0.0\nfor _ in range(3):\n"
+        "    sim = Simulator.from_scenario('pcg_port', seed=0)\n    n0 = sim.vessel_names[0]\n"
+        "    sim.set_controls(n0, [0.5, 0.5], [0.5, 0.5]); sim.step(5100)\n"
+        "    t0 = time.perf_counter(); sim.step(2000); r = max(r, 2000 / (time.perf_counter() - t0))\n"
+        "    assert sim.collision_info(n0).collision_count > 1000"
     ),
     "dynamics_batch_1": (
         "from asvsim.cli.bench_dynamics import _rate\nfrom asvsim.dynamics import VesselDynamics\n"

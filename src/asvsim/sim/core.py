@@ -647,6 +647,7 @@ class WorldCore:
                 self.budget[r], self.last_x[r], self.last_y[r] = memory0[0][r], memory0[1][r], memory0[2][r]
             self.steps[near_w] = steps0[near_w]
         if len(redo):
+            every = len(redo) == self.n_worlds
             for _ in range(k):
-                self._single_step(redo)
+                self._single_step(None if every else redo)
 
