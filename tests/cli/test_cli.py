@@ -96,7 +96,7 @@ def test_trial_run_with_current_json() -> None:
      r"thrust[1]"),
     (["trial", "run", "--vessel", "milliampere", "--thrusts", "1,nan", "--angles", "0.5,0.5", "--duration", "10"],
      "thrust must be finite"),
-    (["trial", "zigzag", "--vessel", "mariner", "--dt", "0"], "dt must be in (0, 1]"),
+    (["trial", "zigzag", "--vessel", "mariner", "--dt", "0"], "dt must be in [0.0001, 1] s"),
 ])
 def test_bad_input_gives_a_clear_error(args, message) -> None:
     proc = run(*args, check=False)
