@@ -72,7 +72,8 @@ def _measure(src: str, snippet: str, seconds: float) -> float:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--baseline", required=True, help="src folder of the old code")
-    ap.add_argument("--new", default=str(Path(__file__).resolve().parents[1] / "src"), help="src folder of the new code")
+    new_src = str(Path(__file__).resolve().parents[1] / "src")
+    ap.add_argument("--new", default=new_src, help="src folder of the new code")
     ap.add_argument("--seconds", type=float, default=4.0)
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--only", nargs="*", default=None, help="figure names to measure")

@@ -163,10 +163,10 @@ class DatasetConfig:
             raise ValueError(f"dataset poses must be one of {POSE_MODES}, got {self.poses!r}")
         if not 0.0 < self.fov_deg < 180.0:
             raise ValueError(f"dataset fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
-        for name, hi in FLOAT_LIMITS.items():
+        for name, top in FLOAT_LIMITS.items():
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= hi:
-                raise ValueError(f"dataset {name} must be in (0, {hi:g}], got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, int | float) or not 0 < v <= top:
+                raise ValueError(f"dataset {name} must be in (0, {top:g}], got {v!r}")
         if not 0.0 <= self.time_of_day_h < 24.0:
             raise ValueError(f"dataset time_of_day_h must be in [0, 24) hours, got {self.time_of_day_h!r}")
         if self.camera not in {c.name for c in default_vessel_cameras()}:
@@ -360,15 +360,17 @@ class DatasetWorld:
         """Ego eta (x, y, psi) of frame k."""
         cfg = self.cfg
         if cfg.poses == "path":
-            seg = np.diff(self.path_n, axis=0)
+            assert self.path_n is not None  # checked in __init__
+            path = np.asarray(self.path_n, float)
+            seg = np.diff(path, axis=0)
             seg_len = np.hypot(seg[:, 0], seg[:, 1])
             total = float(seg_len.sum())
             s = (k * cfg.frame_dt_s * cfg.speed_mps) % (2 * total)
             back = s > total
             s = 2 * total - s if back else s
-            i = int(min(np.searchsorted(np.cumsum(seg_len), s, side="right"), len(seg) - 1))
+            i = min(int(np.searchsorted(np.cumsum(seg_len), s, side="right")), len(seg) - 1)
             s0 = float(np.sum(seg_len[:i]))
-            p = self.path_n[i] + seg[i] * ((s - s0) / seg_len[i])
+            p = path[i] + seg[i] * ((s - s0) / seg_len[i])
             psi = math.atan2(seg[i, 1], seg[i, 0]) + (math.pi if back else 0.0)
             return np.array([p[0], p[1], math.remainder(psi, 2 * math.pi)])
         p = _sample_in(self.ego_area if not self.ego_area.is_empty else self.free_water, rng, 1000)
@@ -399,7 +401,8 @@ class DatasetWorld:
                 poly = Polygon(_traffic_object("", length, beam, 1.0, 1.0, eta).footprint_at_pose(eta))
                 if self.free_water.contains(poly) and not any(poly.intersects(t) for t in taken):
                     taken.append(poly.buffer(1.0))
-                    placed = Traffic(length, beam, height, 0.1 * length**0.8, tuple(float(x) for x in eta))
+                    pose = (float(eta[0]), float(eta[1]), float(eta[2]))
+                    placed = Traffic(length, beam, height, 0.1 * length**0.8, pose)
                     break
             out.append(placed)
         return out
@@ -441,6 +444,8 @@ class DatasetWorld:
             self.camera.name, ego, time_s=t, dynamic_mesh=dyn, image_types=(0, 1, 5), lighting=light
         )
         name = f"{k:06d}"
+        if data.ids is None or data.depth_planar is None or data.rgb is None:
+            raise RuntimeError("camera capture without RGB, depth or segmentation ids")
         ids = data.ids
         depth = data.depth_planar
         sem_table = np.array(
@@ -529,8 +534,8 @@ class DatasetWorld:
         if oi in self.static_boxes3d:
             return self.static_boxes3d[oi]
         j = oi - self.ego_index - 1
-        if 0 <= j < len(traffic) and traffic[j] is not None:
-            tr = traffic[j]
+        tr = traffic[j] if 0 <= j < len(traffic) else None
+        if tr is not None:
             zc = 0.5 * (tr.draft_m - tr.height_m)
             return Box3D(
                 (tr.eta_n[0], tr.eta_n[1], zc), (tr.length_m, tr.beam_m, tr.height_m + tr.draft_m), tr.eta_n[2]

@@ -93,6 +93,9 @@ class PortNavigationEnv(gym.Env):
         variant: named configuration ("paper", "bow", "reverse", "extended", "randomized").
     """
 
+    observation_space: gym.spaces.Box
+    action_space: gym.spaces.Box
+
     metadata: dict[str, Any] = {"render_modes": [], "render_fps": 4}
 
     def __init__(
@@ -178,7 +181,8 @@ class PortNavigationEnv(gym.Env):
         vtype = vessel_type(self.cfg, plan)
         key = (plan.world_seed, plan.segments, vtype)
         if key != self._sim_key:
-            start = tuple(float(v) for v in world.start_pose_n)
+            x0, y0, psi0 = (float(v) for v in world.start_pose_n)
+            start = (x0, y0, psi0)
             self._sim = Simulator(
                 world.port.scene, [VesselSpec(EGO, vtype, start)], mode=self.cfg.mode,
                 physics_dt=self.cfg.physics_dt_s, seed=plan.episode_seed, traffic=traffic_config(self.cfg),

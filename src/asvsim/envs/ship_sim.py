@@ -77,6 +77,9 @@ def shipsim_reward(dx: float, dy: float, heading: float) -> tuple[float, float]:
 class ShipSimEnv(gym.Env):
     """The original `ship-sim-v0` task over a `Simulator` (see the module docstring)."""
 
+    observation_space: gym.spaces.Box
+    action_space: gym.spaces.Box
+
     metadata: dict[str, Any] = {"render_modes": [], "render_fps": 1}
 
     def __init__(self, scenario: str = "lake", render_mode: str | None = None) -> None:

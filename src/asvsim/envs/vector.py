@@ -92,6 +92,9 @@ class PortNavigationVectorEnv(VectorEnv):
         variant: named configuration when `config` is None (see `asvsim.envs.config.VARIANTS`).
     """
 
+    single_observation_space: gym.spaces.Box
+    single_action_space: gym.spaces.Box
+
     metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.SAME_STEP}
 
     def __init__(
@@ -343,7 +346,7 @@ class PortNavigationVectorEnv(VectorEnv):
         info: dict[str, Any] = {f"reward/{k}": terms[k] for k in TERM_NAMES}
         info.update(
             is_success=goal.copy(), collision=collided.copy(), waypoint=self._index.copy(), steps=self._steps.copy(),
-            world_seed=np.array([p.world_seed for p in self._plans], np.int64),
+            world_seed=np.array([_plan(p).world_seed for p in self._plans], np.int64),
         )  # fmt: skip
         done = terminated | truncated
         if np.any(done):
@@ -377,3 +380,11 @@ class PortNavigationVectorEnv(VectorEnv):
 def make_vector_env(num_envs: int = 16, config: PortNavConfig | None = None, **kwargs: Any) -> gym.vector.VectorEnv:
     """Factory used as the `vector_entry_point` of the registered ids."""
     return PortNavigationVectorEnv(num_envs=num_envs, config=config, **kwargs)
+
+
+def _plan(plan: EpisodePlan | None) -> EpisodePlan:
+    """The episode plan of a sub-environment that has been reset."""
+    if plan is None:
+        raise RuntimeError("call reset() before step()")
+    return plan
+

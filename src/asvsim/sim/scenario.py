@@ -189,7 +189,7 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
         t = data["traffic"]
         allowed = {f.name for f in fields(TrafficConfig)} | {"path"}
         check_keys(t, allowed, "traffic")
-        kw = {k: tuple(val) if isinstance(val, list) else val for k, val in t.items() if k != "path"}
+        kw: dict[str, Any] = {k: tuple(val) if isinstance(val, list) else val for k, val in t.items() if k != "path"}
         try:
             traffic = TrafficConfig(**kw)
         except TypeError as exc:

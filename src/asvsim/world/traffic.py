@@ -171,7 +171,7 @@ class TrafficObject:
         s = (self.speed_mps * t) % (2 * total)
         backwards = s > total
         s = 2 * total - s if backwards else s
-        k = int(min(np.searchsorted(np.cumsum(lens), s, side="right"), len(lens) - 1))
+        k = min(int(np.searchsorted(np.cumsum(lens), s, side="right")), len(lens) - 1)
         s0 = float(np.sum(lens[:k]))
         f = (s - s0) / lens[k] if lens[k] > 0 else 0.0
         p = wp[k] + f * seg[k]
