@@ -47,9 +47,12 @@ def _int(name: str, v: object, lo: int) -> None:
 
 
 def paper_lidar() -> LidarCfg:
-    """The agent's LiDAR of the paper's Table 5: 8 channels x 450 steps over the full circle, 1 km,
-    -10..-2 deg, 1 m above the water line (the height is not given by the paper; 1 m keeps buoys and
-    quay walls in view down to 0 m); one revolution per decision at 4 Hz."""
+    """The agent's LiDAR of the paper's Table 5.
+
+    8 channels x 450 steps over the full circle, 1 km, -10..-2 deg, 1 m above the water line (the
+    height is not given by the paper; 1 m keeps buoys and quay walls in view down to 0 m); one
+    revolution per decision at 4 Hz.
+    """
     return LidarCfg(
         name="lidar", channels=8, measurements_per_cycle=450, range_m=1000.0, rotations_per_s=4.0,
         horizontal_fov_start_rad=-math.pi, horizontal_fov_end_rad=math.pi, vertical_fov_upper_rad=math.radians(-2.0),

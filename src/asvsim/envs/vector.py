@@ -248,7 +248,8 @@ class PortNavigationVectorEnv(VectorEnv):
         """Quay edges of the worlds of `rows` (all envs: cached until a world changes).
 
         Slot 0 is the water outline (a ray enters the quay there), slot T + 1 the quay's outer
-        edge (it leaves it there); the traffic takes slots 1..T."""
+        edge (it leaves it there); the traffic takes slots 1..T.
+        """
         full = len(rows) == self.num_envs
         if full and self._edges is not None:
             return self._edges
