@@ -15,6 +15,9 @@ def _run(args: argparse.Namespace) -> int:
 
     if args.worlds < 1 or args.episodes < 1:
         raise ValueError(f"--worlds and --episodes must be >= 1, got {args.worlds}, {args.episodes}")
+    from asvsim.cli.outputs import check_output_file
+
+    check_output_file(args.json, "--json")
     size = None
     if args.video:
         from asvsim.cli.recording import parse_size

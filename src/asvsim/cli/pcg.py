@@ -59,6 +59,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Generate, print, optionally plot; returns the exit status."""
+    from asvsim.cli.outputs import check_output_file
+
+    check_output_file(args.plot, "--plot")
     params = PortParams(
         segments=args.segments,
         seed=args.seed,

@@ -78,7 +78,13 @@ def _simulator(args: argparse.Namespace) -> Simulator:
 def run(args: argparse.Namespace) -> int:
     """Run the scenario; returns the exit status."""
     from asvsim.cli import recording
+    from asvsim.cli.outputs import check_output_file
 
+    if args.dt is not None:
+        from asvsim.dynamics.limits import check_physics_dt
+
+        check_physics_dt(args.dt, "--dt")
+    check_output_file(args.out, "--out")
     if recording.wanted(args):
         recording.check_arguments(args)
     if args.scenario in PLANNING_EXAMPLES:

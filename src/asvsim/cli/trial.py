@@ -16,6 +16,12 @@ def _floats(text: str) -> list[float]:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
 
 
+def _check_plot(args: argparse.Namespace) -> None:
+    from asvsim.cli.outputs import check_output_file
+
+    check_output_file(args.plot, "--plot")
+
+
 def _emit(args: argparse.Namespace, result: dict, track, title: str) -> int:
     if args.plot:
         from asvsim.trials import plot_tracks
@@ -30,6 +36,7 @@ def _emit(args: argparse.Namespace, result: dict, track, title: str) -> int:
 
 
 def _speed(args: argparse.Namespace) -> int:
+    _check_plot(args)
     from asvsim.trials import speed_trial
 
     result, track = speed_trial(args.vessel, args.thrust, args.mode, args.dt)
@@ -37,6 +44,7 @@ def _speed(args: argparse.Namespace) -> int:
 
 
 def _turning(args: argparse.Namespace) -> int:
+    _check_plot(args)
     from asvsim.trials import turning_circle
 
     result, track = turning_circle(args.vessel, args.rudder, args.mode, args.dt, args.depth)
@@ -44,6 +52,7 @@ def _turning(args: argparse.Namespace) -> int:
 
 
 def _zigzag(args: argparse.Namespace) -> int:
+    _check_plot(args)
     from asvsim.trials import zigzag
 
     result, track = zigzag(args.vessel, args.angle, args.mode, args.dt)
@@ -51,6 +60,7 @@ def _zigzag(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace) -> int:
+    _check_plot(args)
     from asvsim.trials import free_run
 
     kw: dict = {}

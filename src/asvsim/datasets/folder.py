@@ -22,6 +22,8 @@ import re
 from collections.abc import Callable
 from pathlib import Path
 
+from asvsim.datasets.io import can_create_in
+
 #: Sub-folders that hold one file (or two) per frame.
 FRAME_DIRS = ("rgb", "depth", "segmentation", "instance", "semantic", "lidar", "radar", "yolo", "labels")
 #: Files of the top level that the writer makes.
@@ -75,10 +77,10 @@ def check_out_dir(out_dir: str | os.PathLike, owns_config: Callable[[dict], bool
         raise DatasetFolderError(f"dataset --out {str(out)!r} is a file, not a folder; choose a new or empty folder")
     if not out.exists():
         parent = _existing_parent(out)
-        if not os.access(parent, os.W_OK | os.X_OK):
+        if not can_create_in(parent):
             raise DatasetFolderError(f"dataset --out {str(out)!r}: cannot create it, {str(parent)!r} is not writable")
         return out
-    if not os.access(out, os.W_OK | os.X_OK):
+    if not can_create_in(out):
         raise DatasetFolderError(f"dataset --out {str(out)!r} is not writable")
     if not any(out.iterdir()):
         return out

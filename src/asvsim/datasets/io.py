@@ -61,6 +61,21 @@ def atomic_write_json(path: str | os.PathLike, obj: object) -> None:
     atomic_write(path, (json.dumps(obj, sort_keys=True, indent=1) + "\n").encode())
 
 
+def can_create_in(folder: str | os.PathLike) -> bool:
+    """True if a file can really be created in `folder`.
+
+    A probe file is made and removed at once: permission bits alone say nothing for root, read-only
+    mounts or special file systems.
+    """
+    import tempfile
+
+    try:
+        with tempfile.NamedTemporaryFile(dir=os.fspath(folder), prefix=".asvsim-probe-"):
+            return True
+    except OSError:
+        return False
+
+
 def sha256_file(path: str | os.PathLike) -> str:
     """Hex sha256 of a file's bytes."""
     h = hashlib.sha256()

@@ -28,7 +28,15 @@ from typing import Any
 import numpy as np
 
 from asvsim.dynamics import MODES, PhysicsMode
-from asvsim.world.environments import build_pcg_world, build_world, check_keys, number, read_scenario_file
+from asvsim.dynamics.limits import check_physics_dt
+from asvsim.world.environments import (
+    build_pcg_world,
+    build_world,
+    check_keys,
+    environment_path,
+    number,
+    read_scenario_file,
+)
 from asvsim.world.pcg import PortChannel
 from asvsim.world.scene import Scene
 from asvsim.world.traffic import TrafficConfig
@@ -105,22 +113,22 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
     if not isinstance(name, str) or not name:
         raise ValueError(f"name: must be a non-empty string, got {name!r}")
     seed = data.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int):
-        raise ValueError(f"seed: must be an integer, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**63:
+        raise ValueError(f"seed: must be an integer in [0, 2**63), got {seed!r}")
     mode_value = data.get("mode", "paper")
     if mode_value not in MODES:
         raise ValueError(f"mode: must be 'paper' or 'asvsim', got {mode_value!r}")
     mode: PhysicsMode = "asvsim" if mode_value == "asvsim" else "paper"
-    dt = number(data, "physics_dt_s", "scenario", 0.01, lo=0.0, lo_open=True)
-    if dt > 0.5:
-        raise ValueError(f"physics_dt_s: must be <= 0.5 s, got {dt}")
+    dt = check_physics_dt(data.get("physics_dt_s", 0.01), "physics_dt_s")
     if "world" not in data:
         raise ValueError("world: missing the [world] table")
     world = data["world"]
+    base = Path(origin).parent if Path(origin).is_file() else None  # relative paths: from the file's folder
     for _ in range(8):  # follow `environment` references to the world table they name
         if not (isinstance(world, dict) and set(world) == {"environment"} and isinstance(world["environment"], str)):
             break
-        ref, _path = read_scenario_file(world["environment"])
+        ref, ref_path = read_scenario_file(environment_path(world["environment"], base))
+        base = ref_path.parent
         if "world" not in ref:
             raise ValueError(f"world.environment: {world['environment']!r} has no [world] table")
         world = ref["world"]
@@ -130,7 +138,7 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
         port = build_pcg_world(world["pcg"], "world.pcg")
         scene = port.scene
     else:
-        scene = build_world(world, "world", default_name=name)
+        scene = build_world(world, "world", default_name=name, base_dir=base)
     goal = None
     if "goal" in data:
         goal = np.asarray(data["goal"], dtype=float) if _is_xy(data["goal"]) else None

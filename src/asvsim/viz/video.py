@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from asvsim.datasets.io import can_create_in
 from asvsim.viz.composite import check_size
 
 #: x264 settings: quality-based (CRF) at a fast preset.
@@ -38,7 +39,7 @@ def check_writable(path: str | os.PathLike) -> Path:
     q = p.absolute().parent
     while not q.exists():
         q = q.parent
-    if not q.is_dir() or not os.access(q, os.W_OK | os.X_OK):
+    if not q.is_dir() or not can_create_in(q):
         raise ValueError(f"video path {str(path)!r}: {str(q)!r} is not a writable folder")
     return p
 

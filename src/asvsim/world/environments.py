@@ -136,8 +136,14 @@ def _rings(geom: Any) -> list[Polygon]:
     return list(geom.geoms) if geom.geom_type == "MultiPolygon" else [geom]
 
 
-def build_world(table: dict, where: str = "world", default_name: str = "world") -> Scene:
-    """Build a Scene from a `[world]` table (see the module docstring); raises ValueError naming fields."""
+def build_world(
+    table: dict, where: str = "world", default_name: str = "world", base_dir: str | Path | None = None
+) -> Scene:
+    """Build a Scene from a `[world]` table (see the module docstring); raises ValueError naming fields.
+
+    `base_dir`: the folder of the file the table comes from; a relative `environment` path is
+    resolved against it (not against the working directory).
+    """
     check_keys(table, WORLD_KEYS, where)
     if "environment" in table:
         others = sorted(set(table) - {"environment"})
@@ -150,7 +156,7 @@ def build_world(table: dict, where: str = "world", default_name: str = "world") 
             raise ValueError(f"{where}.environment: worlds refer to each other in a loop ({env!r})")
         _depth[0] += 1
         try:
-            return load_world(env)
+            return load_world(environment_path(env, base_dir))
         finally:
             _depth[0] -= 1
     if "pcg" in table:
@@ -281,6 +287,8 @@ def scenario_path(name_or_path: str | Path) -> Path:
     """Resolve a bundled scenario name or a file path (FileNotFoundError listing the names)."""
     p = Path(name_or_path)
     if p.suffix.lower() in (".toml", ".yaml", ".yml") or p.exists():
+        if p.is_dir():
+            raise ValueError(f"scenario {str(p)!r} is a folder, not a scenario file")
         if not p.is_file():
             raise FileNotFoundError(f"scenario file {str(p)!r} does not exist")
         return p
@@ -293,13 +301,15 @@ def scenario_path(name_or_path: str | Path) -> Path:
 def read_scenario_file(name_or_path: str | Path) -> tuple[dict, Path]:
     """Parse a scenario file (TOML, or YAML when PyYAML is installed) into a dict."""
     path = scenario_path(name_or_path)
-    text = path.read_text(encoding="utf-8")
+    size = path.stat().st_size
+    if size > MAX_SCENARIO_BYTES:
+        raise ValueError(f"{path}: {size} bytes; a scenario file may have at most {MAX_SCENARIO_BYTES} bytes")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file (scenario files are UTF-8 TOML or YAML)") from None
     if path.suffix.lower() in (".yaml", ".yml"):
-        try:
-            import yaml
-        except ImportError:
-            raise ValueError(f"{path}: YAML scenarios need PyYAML (pip install pyyaml); use TOML") from None
-        data = yaml.safe_load(text)
+        data = _load_yaml(text, path)
     else:
         try:
             data = tomllib.loads(text)
@@ -310,9 +320,72 @@ def read_scenario_file(name_or_path: str | Path) -> tuple[dict, Path]:
     return data, path
 
 
+#: Largest scenario file read, bytes.
+MAX_SCENARIO_BYTES = 4 * 1024 * 1024
+#: Most values a YAML document may expand to once its aliases are resolved.
+MAX_YAML_VALUES = 200_000
+
+
+def _load_yaml(text: str, path: Path) -> Any:
+    """Parse YAML safely, refusing documents whose aliases expand beyond MAX_YAML_VALUES values.
+
+    A few hundred bytes of nested aliases can otherwise expand to gigabytes.
+    """
+    try:
+        import yaml
+    except ImportError:
+        raise ValueError(f"{path}: YAML scenarios need PyYAML (pip install pyyaml); use TOML") from None
+    try:
+        root = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: not valid YAML: {' '.join(str(exc).split())}") from None
+    except RecursionError:
+        raise ValueError(f"{path}: the YAML is nested too deeply") from None
+    if root is None:
+        return None
+    sizes: dict[int, int] = {}
+
+    def expanded(node: Any) -> int:
+        key = id(node)
+        if key in sizes:
+            return sizes[key]
+        sizes[key] = MAX_YAML_VALUES + 1  # a node that contains itself expands without end
+        if isinstance(node, yaml.SequenceNode):
+            n = 1 + sum(expanded(child) for child in node.value)
+        elif isinstance(node, yaml.MappingNode):
+            n = 1 + sum(expanded(k) + expanded(v) for k, v in node.value)
+        else:
+            n = 1
+        sizes[key] = min(n, MAX_YAML_VALUES + 1)
+        return sizes[key]
+
+    try:
+        too_big = expanded(root) > MAX_YAML_VALUES
+    except RecursionError:
+        raise ValueError(f"{path}: the YAML is nested too deeply") from None
+    if too_big:
+        raise ValueError(f"{path}: the YAML expands to more than {MAX_YAML_VALUES} values through its aliases")
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ValueError(f"{path}: not valid YAML: {exc}") from None
+
+
 def load_world(name_or_path: str | Path) -> Scene:
     """The Scene of a bundled scenario (`lake`, `port`, `canal`, `pcg_port`) or a scenario file."""
     data, path = read_scenario_file(name_or_path)
     if "world" not in data:
         raise ValueError(f"{path}: missing the [world] table")
-    return build_world(data["world"], "world", default_name=path.stem)
+    return build_world(data["world"], "world", default_name=path.stem, base_dir=path.parent)
+
+
+def environment_path(env: str, base_dir: str | Path | None) -> str:
+    """Where a `world.environment` reference points.
+
+    A bundled name stays as it is; a relative file path is joined to `base_dir` (the referring
+    file's folder, when given).
+    """
+    p = Path(env)
+    if base_dir is None or p.is_absolute() or (p.suffix == "" and env in list_scenarios()):
+        return env
+    return str(Path(base_dir) / p)

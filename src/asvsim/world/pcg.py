@@ -89,21 +89,23 @@ class PortParams:
                 raise ValueError(f"pcg {name}: ({lo}, {hi}) outside the allowed range [{lo_allowed}, {hi_allowed}]")
             object.__setattr__(self, name, (lo, hi))
 
-        for name, lo in (("segments", 1), ("inlets", 0), ("tries_per_segment", 1), ("max_attempts", 1)):
+        counts = (("segments", 1, 1000), ("inlets", 0, 100), ("tries_per_segment", 1, 10_000),
+                  ("max_attempts", 1, 1_000_000))  # fmt: skip
+        for name, lo, hi in counts:
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
-                raise ValueError(f"pcg {name}: must be an integer >= {lo}, got {v!r}")
-        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)):
-            raise ValueError(f"pcg seed: must be an integer, got {self.seed!r}")
-        rng_field("length_m", 1e-3)
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= hi:
+                raise ValueError(f"pcg {name}: must be an integer in [{lo}, {hi}], got {v!r}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, (int, np.integer)) or not 0 <= self.seed < 2**63:
+            raise ValueError(f"pcg seed: must be an integer in [0, 2**63), got {self.seed!r}")
+        rng_field("length_m", 1e-3, 10_000.0)
         rng_field("angle_deg", -90.0, 90.0)
-        rng_field("width_m", 1e-3)
-        rng_field("inlet_depth_m", 1e-3)
-        rng_field("inlet_width_m", 1e-3)
-        for name in ("quay_thickness_m", "quay_height_m", "depth_m"):
+        rng_field("width_m", 1e-3, 2_000.0)
+        rng_field("inlet_depth_m", 1e-3, 2_000.0)
+        rng_field("inlet_width_m", 1e-3, 2_000.0)
+        for name, top in (("quay_thickness_m", 100.0), ("quay_height_m", 100.0), ("depth_m", 11_000.0)):
             v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise ValueError(f"pcg {name}: must be a finite number > 0, got {v!r}")
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 < v <= top):
+                raise ValueError(f"pcg {name}: must be in (0, {top:g}] m, got {v!r}")
 
 
 @dataclass(frozen=True)
