@@ -408,8 +408,11 @@ class DatasetWorld:
         return out
 
     def _set_frame(self, ego: np.ndarray, traffic: Sequence[Traffic | None]) -> list[str]:
-        """Put the frame's ego pose and traffic into the core; returns the names of the traffic
-        slots left empty (kept in place, at the ego, so that object indices stay fixed)."""
+        """Put the frame's ego pose and traffic into the core; return the empty traffic slots.
+
+        The returned names are those of the traffic slots left empty (kept in place, at the ego, so
+        that object indices stay fixed).
+        """
         self.core.x[0, 0:3] = ego
         objs, empty = [], []
         for name, t in zip(self._traffic_names, traffic, strict=True):
@@ -594,8 +597,11 @@ class DatasetWorld:
         }
 
     def _nav_row(self, ego: np.ndarray, u: float, t: float) -> dict | None:
-        """Ground-truth GNSS fix (lat/lon/alt of the body origin) and IMU output (noise-free) of the
-        ego: straight, steady motion at surge `u` (path mode) or at rest (random poses)."""
+        """Ground-truth GNSS fix and noise-free IMU output of the ego.
+
+        The fix is the lat/lon/alt of the body origin; the ego is in straight, steady motion at surge
+        `u` (path mode) or at rest (random poses).
+        """
         if self._nav is None:
             return None
         from asvsim.sensors.frames import BodyPose
@@ -653,8 +659,11 @@ def make_frames(cfg_json: str, out_dir: str, frames: Sequence[int]) -> list[int]
 
 
 def render_frames(cfg_json: str, frames: Sequence[int]) -> list[dict[str, bytes]]:
-    """Make frames and return their files (the Ray task body: the driver writes them, so the
-    cluster's nodes need no shared file system)."""
+    """Make frames and return their files.
+
+    This is the Ray task body: the driver writes the files, so the cluster's nodes need no shared
+    file system.
+    """
     world = _world_for(cfg_json)
     return [world.make_frame(int(k)) for k in frames]
 
@@ -732,8 +741,11 @@ def generate_dataset(
 
 
 def merge_dataset(cfg: DatasetConfig, out_dir: str | os.PathLike) -> dict:
-    """Write the summary files (COCO, YOLO classes, colour-map CSV, nav CSV, manifest) from the
-    per-frame files; deterministic, so re-merging after a crash gives the same bytes."""
+    """Write the summary files from the per-frame files.
+
+    The summary files are COCO, YOLO classes, colour-map CSV, nav CSV and manifest. Deterministic,
+    so re-merging after a crash gives the same bytes.
+    """
     out = Path(out_dir)
     cls_names = _class_names()
     info = {"description": f"asvsim dataset of {cfg.scenario}", "version": FORMAT}

@@ -40,8 +40,11 @@ def atomic_write(path: str | os.PathLike, data: bytes) -> None:
 
 @contextmanager
 def atomic_open(path: str | os.PathLike) -> Iterator[IO[str]]:
-    """A text file (UTF-8, "\\n" line ends) that replaces `path` atomically when the block ends
-    without an error; on an error the temporary is removed and `path` is left as it was."""
+    r"""A text file (UTF-8, "\n" line ends) that replaces `path` atomically when the block ends.
+
+    `path` is replaced only when the block ends without an error; on an error the temporary is
+    removed and `path` is left as it was.
+    """
     p = Path(path)
     p.parent.mkdir(parents=True, exist_ok=True)
     tmp = p.parent / f"{TMP_PREFIX}{p.name}.{os.getpid()}"

@@ -284,17 +284,17 @@ def peek_request_header(data: bytes) -> tuple[int | None, str]:
 
 
 def unknown_method_error(name: str, argc: int) -> str:
-    """rpclib's answer to a method name it does not bind."""
+    """The rpclib answer to a method name it does not bind."""
     return f"rpclib: server could not find function '{name}' with argument count {argc}."
 
 
 def arity_error(name: str, expected: int, got: int) -> str:
-    """rpclib's answer to a call with the wrong number of arguments."""
+    """The rpclib answer to a call with the wrong number of arguments."""
     return f"rpclib: Function '{name}' was called with an invalid number of arguments. Expected: {expected}, got: {got}"
 
 
 def exception_error(name: str, argc: int | str, what: str) -> str:
-    """rpclib's answer when the bound function threw; `what` is the exception's text."""
+    """The rpclib answer when the bound function threw; `what` is the exception's text."""
     return (
         f"rpclib: function '{name}' (called with {argc} arg(s)) threw an exception. "
         f"The exception contained this information: {what}."

@@ -309,8 +309,10 @@ class RpcServer:
             conn.close()
 
     def _reject_undecodable(self, conn: socket.socket, head: bytes, exc: Exception) -> None:
-        """Answer a request that cannot be decoded (too many objects, a container longer than
-        allowed, malformed msgpack) when its id can be read, then close the connection."""
+        """Answer a request that cannot be decoded when its id can be read, then close the connection.
+
+        Such a request has too many objects, a container longer than allowed or malformed msgpack.
+        """
         msgid, method = protocol.peek_request_header(head)
         log.info("rpc: closing a connection whose request cannot be decoded (%s)", exc)
         if msgid is not None:
@@ -327,8 +329,11 @@ class RpcServer:
         self._send(conn, protocol.pack_response(msgid, protocol.exception_error(method, "?", what), None))
 
     def _drain(self, conn: socket.socket, seconds: float = 1.0) -> None:
-        """Half-close and read what the peer still sends, so that the error answer arrives
-        before the connection is closed (closing with unread data resets it)."""
+        """Half-close the connection and read what the peer still sends.
+
+        This way the error answer arrives before the connection is closed (closing with unread data
+        resets it).
+        """
         try:
             conn.shutdown(socket.SHUT_WR)
             conn.settimeout(0.1)
@@ -372,7 +377,8 @@ class RpcServer:
         """Run one request and return its encoded response ``[1, msgid, error, result]``.
 
         A result that cannot be encoded, or whose encoding is larger than `max_response_bytes`,
-        becomes an error answer."""
+        becomes an error answer.
+        """
         error, result = self.dispatch(method, params)
         try:
             payload = protocol.pack_response(msgid, error, result)

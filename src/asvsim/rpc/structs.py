@@ -404,6 +404,7 @@ class VesselControls(WireStruct):
 
     @classmethod
     def from_wire(cls, value: Any, what: str = "controls") -> VesselControls:
+        """Decode a received map: absent arrays are zeros, short ones padded with 0, rudder keys set every slot."""
         if not isinstance(value, dict):
             raise _bad(what, "a map (VesselControls)", value)
         forces = (0.0,) * MAX_THRUSTER_COUNT
@@ -436,6 +437,7 @@ class DisturbanceControls(WireStruct):
 
     @classmethod
     def from_wire(cls, value: Any, what: str = "controls") -> DisturbanceControls:
+        """Decode a received map (as `WireStruct.from_wire`); a non-finite field raises ValueError."""
         out = super().from_wire(value, what)
         for name in cls.FIELDS:
             if not math.isfinite(getattr(out, name)):

@@ -77,8 +77,11 @@ _CLASS_ALBEDO: dict[SemanticClass, tuple[float, float, float]] = {
 
 
 def object_albedo(obj: SceneObject | None) -> np.ndarray:
-    """(3,) linear RGB of an object: its class colour, brightness varied by up to +-20 % and each
-    channel by +-5 % per name (stable hash of the name)."""
+    """(3,) linear RGB of an object: its class colour, varied per name.
+
+    The brightness varies by up to +-20 % and each channel by +-5 % per name (stable hash of the
+    name).
+    """
     if obj is None:
         return np.array(_CLASS_ALBEDO[SemanticClass.VESSEL])
     base = np.array(_CLASS_ALBEDO.get(SemanticClass(obj.semantic), (0.5, 0.5, 0.5)))

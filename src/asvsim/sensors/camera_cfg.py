@@ -1,6 +1,7 @@
-"""Camera configuration: image types, capture settings and the camera's mount (the config of the
-camera's config / sensor / data triple; `camera.CameraSensor` and `camera_data.CameraData` are the
-other two).
+"""Camera configuration: image types, capture settings and the camera's mount.
+
+This is the config of the camera's config / sensor / data triple; `camera.CameraSensor` and
+`camera_data.CameraData` are the other two.
 
 - `CameraConfig` (frozen): name, resolution, horizontal FOV, mount pose on the vessel (body frame).
   `CameraConfig.from_settings` reads an AirSim camera block and one CaptureSettings entry;
@@ -124,8 +125,10 @@ class CaptureCfg:
     def from_airsim_settings(
         cls, item: Mapping[str, Any], path: str = "CaptureSettings", notes: dict[str, list[str]] | None = None
     ) -> CaptureCfg:
-        """One CaptureSettings entry (ImageType, Width, Height, FOV_Degrees; lens and exposure keys
-        are accepted and noted as ignored)."""
+        """One CaptureSettings entry (ImageType, Width, Height, FOV_Degrees).
+
+        Lens and exposure keys are accepted and noted as ignored.
+        """
         r = BlockReader(item, path, CAPTURE_KEYS, CAPTURE_IGNORED_KEYS, notes)
         d = cls()
         image_type = r.integer("ImageType", d.image_type)
@@ -214,9 +217,12 @@ class CameraConfig:
 
     @classmethod
     def from_settings(cls, name: str, cam: Mapping[str, Any], capture: Mapping[str, Any] | None = None) -> CameraConfig:
-        """From an AirSim settings.json camera block (X, Y, Z in m; Roll, Pitch, Yaw in degrees;
-        Z default -2) and a CaptureSettings entry (Width, Height, FOV_Degrees). Missing keys take
-        AirSim's defaults; a wrong value raises ValueError naming the camera and the key."""
+        """From an AirSim settings.json camera block and a CaptureSettings entry.
+
+        The camera block gives X, Y, Z in m (Z default -2) and Roll, Pitch, Yaw in degrees, the
+        CaptureSettings entry Width, Height and FOV_Degrees. Missing keys take AirSim's defaults; a
+        wrong value raises ValueError naming the camera and the key.
+        """
         path = f"camera {name!r}"
         r = BlockReader(cam, path, frozenset(cam), frozenset())
         cap = CaptureCfg.from_airsim_settings(capture or {}, f"{path}.CaptureSettings")

@@ -1,5 +1,7 @@
-"""Camera data: one capture (`CameraData`), a sensor's captures (`CameraCaptures`), segmentation
-ids and ASVSim's colour map (the data of the camera's config / sensor / data triple).
+"""Camera data: one capture, a sensor's captures, segmentation ids and ASVSim's colour map.
+
+One capture is a `CameraData`, a sensor's captures a `CameraCaptures`; this is the data of the
+camera's config / sensor / data triple.
 
 Segmentation ids: 0 is the sky, 1 the water surface, and scene object i (`objects[i]`, the
 `TriangleMesh.object_index` of its triangles) has id i + 2. The segmentation colour of id k is row k
@@ -151,9 +153,12 @@ class CameraData:
         return np.round((n.astype(np.float64) + 1.0) * 127.5).clip(0, 255).astype(np.uint8)
 
     def image(self, image_type: int) -> np.ndarray:
-        """The AirSim image of `image_type`: uint8 (H, W, 3) for Scene / Segmentation /
-        SurfaceNormals / DepthVis (grey replicated), float32 (H, W) for DepthPlanar and
-        DepthPerspective (metres). Raises ValueError for unsupported types."""
+        """The AirSim image of `image_type`.
+
+        uint8 (H, W, 3) for Scene / Segmentation / SurfaceNormals / DepthVis (grey replicated),
+        float32 (H, W) for DepthPlanar and DepthPerspective (metres). Raises ValueError for
+        unsupported types.
+        """
         it = _check_image_type(image_type)
         if it == ImageType.SCENE:
             return self._need("rgb")

@@ -117,8 +117,11 @@ class Box3D:
 
 
 def box3d_from_mesh(mesh: TriangleMesh, object_index: int, yaw: float | None = None) -> Box3D | None:
-    """The tight box around the triangles of one object, aligned with `yaw` (rad), or, if None,
-    with the principal axis of its vertices' (x, y). None if the object has no triangles."""
+    """The tight box around the triangles of one object, aligned with `yaw` (rad).
+
+    If `yaw` is None the box is aligned with the principal axis of its vertices' (x, y). None if the
+    object has no triangles.
+    """
     tri = np.asarray(mesh.triangles)[np.asarray(mesh.object_index) == object_index]
     if len(tri) == 0:
         return None

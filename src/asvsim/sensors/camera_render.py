@@ -491,6 +491,7 @@ class Renderer:
             time_s: simulation time, s (animates the waves).
             water_id, sky_id: segmentation ids of the water plane and of the sky.
             outputs: which of "rgb", "ids", "depth", "normals" to read back.
+
         Returns:
             `RenderOutput` with the requested arrays (others None), top row first.
         """

@@ -71,7 +71,7 @@ def build_with_keys(build: Callable[[], CfgT], path: str, key_of_field: Mapping[
 
 
 def range_text(lo: float | None, hi: float | None, strict_lo: bool = False) -> str:
-    """ " in [lo, hi]", " > lo", " <= hi" or "" for a message."""
+    """The range part of a message: " in [lo, hi]", " > lo", " <= hi" or ""."""
     if lo is not None and hi is not None:
         return f" in {'(' if strict_lo else '['}{lo:g}, {hi:g}]"
     if lo is not None:
@@ -166,7 +166,7 @@ class BlockReader:
         return v
 
     def boolean(self, key: str, default: bool) -> bool:
-        """true or false."""
+        """A boolean (JSON true or false)."""
         if key not in self.obj:
             return default
         v = self.obj[key]

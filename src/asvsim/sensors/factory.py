@@ -164,9 +164,12 @@ def sensors_from_tables(
     casters: CasterCache | None = None,
     path: str = "sensors",
 ) -> list[Sensor]:
-    """The sensors of one vessel's scenario tables, in order, each with its own generator drawn
-    from `rng` (so adding a sensor does not change the noise of the others before it). All tables
-    are checked before any sensor is made; two sensors of one name raise ValueError."""
+    """The sensors of one vessel's scenario tables, in order, each with its own generator.
+
+    The generators are drawn from `rng` (so adding a sensor does not change the noise of the others
+    before it). All tables are checked before any sensor is made; two sensors of one name raise
+    ValueError.
+    """
     cfgs = [sensor_cfg_from_table(t, origin=origin, path=f"{path}[{i}]") for i, t in enumerate(tables)]
     names = [c.name for c in cfgs]
     dup = sorted({n for n in names if names.count(n) > 1})

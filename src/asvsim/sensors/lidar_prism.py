@@ -120,10 +120,12 @@ class PrismLidar:
         return cls(cfg.measurements_per_cycle, channels, cfg.range_m)
 
     def scan_objects(self, eta_n: np.ndarray, objects: Sequence[SceneObject], z0: float) -> np.ndarray:
-        """Nearest planar range over the channels per azimuth (measurements,), m (inf: no return),
-        of a sensor at body pose eta_n (x, y, psi; world NED) and depth z0 (NED, m) among extruded
+        """Nearest planar range over the channels per azimuth (measurements,), m (inf: no return).
+
+        The sensor is at body pose eta_n (x, y, psi; world NED) and depth z0 (NED, m) among extruded
         objects (`SceneObject` footprints with holes; an object with holes is entered through its
-        hole rings and left through its outline, one without through its outline)."""
+        hole rings and left through its outline, one without through its outline).
+        """
         origin = np.asarray(eta_n, float)[None, :2]
         psi = np.asarray(eta_n, float)[2:3]
         objs = [o for o in objects if len(o.footprint_n) >= 3]

@@ -1,5 +1,6 @@
-"""Marine radar emulated from a ray-cast scan with the paper's PSF (section III), plus sea clutter,
-receiver noise and an ARPA-like detector.
+"""Marine radar emulated from a ray-cast scan with the paper's PSF (section III).
+
+Sea clutter, receiver noise and an ARPA-like detector complete it.
 
 Pipeline per revolution: (1) a LiDAR-like scan (360 deg azimuth, the vertical beam as elevation
 span, `range_m`) against the scene; hits on the water surface stop a ray and are dropped, hits

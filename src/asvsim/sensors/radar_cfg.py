@@ -216,10 +216,13 @@ class RadarCfg:
 
     @classmethod
     def from_table(cls, name: str, table: Mapping[str, Any], *, path: str | None = None) -> RadarCfg:
-        """A `RadarCfg` from a scenario-file table: field names in SI units, `horizontal_beamwidth_deg`
-        / `vertical_beamwidth_deg` for the beam angles in degrees, optional `X, Y, Z` mount (m,
+        """A `RadarCfg` from a scenario-file table.
+
+        The table has the field names in SI units, `horizontal_beamwidth_deg` /
+        `vertical_beamwidth_deg` for the beam angles in degrees, an optional `X, Y, Z` mount (m,
         default z -5) and a `clutter` sub-table of `ClutterCfg` fields (`wind_from_deg` in degrees).
-        Keys `type` and `name` are the table's own. Unknown keys raise ValueError naming the key."""
+        Keys `type` and `name` are the table's own. Unknown keys raise ValueError naming the key.
+        """
         where = path if path is not None else f"sensors.{name}"
         fields = {f.name for f in dataclasses.fields(cls)} - {"name", "clutter", "mount"}
         deg = {

@@ -16,8 +16,10 @@ from asvsim.sensors.raycast import SceneCaster
 
 
 class CasterCache:
-    """A `SceneCaster` for a simulator: the static scene is built once per scene object, the moving
-    hulls (vessels, traffic; the carrying vessel included) are rebuilt at every call.
+    """A `SceneCaster` for a simulator: the static scene built once, the moving hulls at every call.
+
+    The static scene is built once per scene object; the moving hulls (vessels, traffic; the
+    carrying vessel included) are rebuilt at every call.
 
     Several sensors may share one cache (pass it to their constructors) to build the static
     Embree scene only once (a cache serves one simulator thread at a time).

@@ -297,8 +297,11 @@ class WorldCore:
         self.npc[b] = npcs
 
     def traffic_arrays(self) -> dict[str, np.ndarray]:
-        """Traffic plans as (B, T) arrays: eta0 (B, T, 3), speed (m/s; moving straight or along
-        waypoints, else 0), t0 (s), radius (m), valid; `special`: (b, k) of waypoint/model objects."""
+        """Traffic plans as (B, T) arrays.
+
+        eta0 (B, T, 3), speed (m/s; moving straight or along waypoints, else 0), t0 (s), radius (m),
+        valid; `special`: (b, k) of waypoint/model objects.
+        """
         if self._tr_dirty:
             B = self.n_worlds
             T = max((len(t) for t in self.traffic), default=0)
@@ -359,9 +362,11 @@ class WorldCore:
         return {nm: start + k for k, nm in enumerate(names)}
 
     def dynamic_objects(self, b: int) -> tuple[SceneObject, ...]:
-        """World b's vessels then traffic as SceneObjects at their current poses (instance ids
-        from `dynamic_ids`; index i matches `object_index == len(scene.objects) + i` of
-        `dynamic_meshes`)."""
+        """World b's vessels then traffic as SceneObjects at their current poses.
+
+        The instance ids come from `dynamic_ids`; index i matches `object_index ==
+        len(scene.objects) + i` of `dynamic_meshes`.
+        """
         t = self.time_s(b)
         ids = self.dynamic_ids(b)
         out = []
@@ -375,8 +380,11 @@ class WorldCore:
         return tuple(out)
 
     def dynamic_meshes(self, b: int, exclude: str | Sequence[str] | None = None) -> TriangleMesh:
-        """Meshes of world b's vessels and traffic now; object_index continues after the scene's
-        objects (vessels first), so it indexes `scene.objects + dynamic_objects(b)`."""
+        """Meshes of world b's vessels and traffic now.
+
+        object_index continues after the scene's objects (vessels first), so it indexes
+        `scene.objects + dynamic_objects(b)`.
+        """
         skip = {exclude} if isinstance(exclude, str) else set(exclude or ())
         w = self.worlds[b]
         assert w is not None
@@ -569,7 +577,7 @@ class WorldCore:
                 npc[0] = dyn.step(npc[0], npc[1], npc[2], self._npc_env(int(b), dyn, npc[0]), dt, t, nsteps=nsteps)
 
     def _integrate_by_clock(self, g: _Group, rows: np.ndarray, nsteps: int) -> None:
-        """asvsim mode reads the time (gusts): rows of worlds at different clocks step apart."""
+        """Integrate by clock: asvsim mode reads the time (gusts), so rows of worlds at different clocks step apart."""
         V = self.n_vessels
         clocks = self.steps[rows // V]
         for k in np.unique(clocks):

@@ -236,8 +236,10 @@ class Simulator:
         self.reset(seed=seed)
 
     def set_port(self, port: PortChannel, seed: int | None = None) -> None:
-        """Sail in a generated port: start at its start pose, goal = its last goal, traffic along
-        its centre line (vessels with an explicit start pose keep it)."""
+        """Sail in a generated port: start at its start pose, goal = its last goal.
+
+        The traffic goes along its centre line; vessels with an explicit start pose keep it.
+        """
         self.set_scene(port.scene, goal_n=port.goal(port.segments).centre_n, traffic_path_n=port.centre_n,
                        default_start_n=port.start_pose_n, port=port, seed=seed)  # fmt: skip
 
@@ -284,9 +286,11 @@ class Simulator:
         return self._core.traffic[0]
 
     def set_traffic(self, objects: Sequence[TrafficObject]) -> None:
-        """Replace the traffic (e.g. obstacles added over RPC; use `TrafficObject.t0_s` = time_s
-        for one that starts now). Names must be unique and differ from the vessel names; the
-        next `reset` spawns the configured traffic again."""
+        """Replace the traffic (e.g. obstacles added over RPC).
+
+        Use `TrafficObject.t0_s` = time_s for one that starts now. Names must be unique and differ
+        from the vessel names; the next `reset` spawns the configured traffic again.
+        """
         objs = tuple(objects)
         names = [o.name for o in objs]
         if len(set(names)) != len(names) or set(names) & set(self._order):
@@ -320,7 +324,8 @@ class Simulator:
     def set_controls(self, name: str, thrust: Any, angle: Any) -> None:
         """Set normalised thrust and angle commands (per thruster, or one value for all).
 
-        Raises ValueError naming the field; a rejected command leaves the old one in force."""
+        Raises ValueError naming the field; a rejected command leaves the old one in force.
+        """
         s = self._check(name)
         dyn = self._core.vessel(s).dyn
         K = dyn.n_thrusters
@@ -345,7 +350,8 @@ class Simulator:
     def set_disturbances(self, vessel: str | None = None, **values: float) -> None:
         """Change disturbances (DisturbanceSpec fields, SI / rad) for one vessel or (None) for all.
 
-        Unknown names or invalid values raise ValueError and change nothing."""
+        Unknown names or invalid values raise ValueError and change nothing.
+        """
         allowed = set(DisturbanceSpec.__dataclass_fields__)
         unknown = sorted(set(values) - allowed)
         if unknown:
@@ -403,8 +409,10 @@ class Simulator:
 
     # ------------------------------------------------------------------ sensors
     def attach_sensor(self, vessel: str, sensor: Sensor) -> None:
-        """Attach a sensor (see `asvsim.sim.sensor_protocol.Sensor`) to a vessel; its first update
-        comes with the next step."""
+        """Attach a sensor (see `asvsim.sim.sensor_protocol.Sensor`) to a vessel.
+
+        Its first update comes with the next step.
+        """
         name = self._order[self._check(vessel)]
         if not isinstance(sensor, Sensor):
             raise ValueError("attach_sensor: sensor must have name, update_period_s, update(sim, vessel_name, t) "
@@ -489,7 +497,8 @@ class Simulator:
         """Vessels (scenario order) then traffic, as SceneObjects at their current poses.
 
         Instance ids continue after the scene's; `all_objects()[i]` matches `object_index == i` of
-        `scene.static_mesh()` and `dynamic_meshes()` together."""
+        `scene.static_mesh()` and `dynamic_meshes()` together.
+        """
         return self._core.dynamic_objects(0)
 
     def all_objects(self) -> tuple[SceneObject, ...]:
@@ -502,8 +511,10 @@ class Simulator:
 
     # ------------------------------------------------------------------ reset / snapshot
     def reset(self, seed: int | None = None) -> None:
-        """Back to t = 0: start poses, zero velocity, neutral commands, cleared collisions, new
-        traffic (drawn from `seed` if given, else from the simulator's running generator)."""
+        """Back to t = 0: start poses, zero velocity, neutral commands, cleared collisions, new traffic.
+
+        The new traffic is drawn from `seed` if given, else from the simulator's running generator.
+        """
         if seed is not None:
             if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
                 raise ValueError(f"reset seed: must be an integer, got {seed!r}")

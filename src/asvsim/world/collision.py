@@ -92,8 +92,11 @@ class StaticCollider:
         self._clear_geoms: dict[tuple[float, float], shapely.Geometry | None] = {}
 
     def clearance(self, xy_n: np.ndarray, air_draft_m: float, draft_m: float) -> float:
-        """Distance (m) from point `xy_n` to the nearest static object whose z-range overlaps a hull
-        of this air draft and draft (0 inside one, inf if there is none)."""
+        """Distance (m) from point `xy_n` to the nearest static object in the hull's z-range.
+
+        Only objects whose z-range overlaps a hull of this air draft and draft count (0 inside one,
+        inf if there is none).
+        """
         key = (float(air_draft_m), float(draft_m))
         tree = self._trees.get(key)
         if tree is None:
@@ -110,9 +113,11 @@ class StaticCollider:
         return float(dist[0])
 
     def clearance_geometry(self, air_draft_m: float, draft_m: float) -> shapely.Geometry | None:
-        """One geometry of the static objects whose z-range overlaps a hull of this air draft and
-        draft (None if there is none): `shapely.distance(geometry, point)` equals `clearance`, and
-        an array of them (one per world) answers many worlds in one vectorised call."""
+        """One geometry of the static objects whose z-range overlaps a hull of this air draft and draft.
+
+        None if there is none. `shapely.distance(geometry, point)` equals `clearance`, and an array
+        of them (one per world) answers many worlds in one vectorised call.
+        """
         key = (float(air_draft_m), float(draft_m))
         cache = self._clear_geoms
         if key not in cache:

@@ -1,6 +1,8 @@
-"""Cameras and images: one `asvsim.sensors.camera.CameraSensor` per vessel, built from the
-settings' camera configs and rendered on the service's one render thread (GL contexts belong to
-the thread that made them)."""
+"""Cameras and images: one `asvsim.sensors.camera.CameraSensor` per vessel.
+
+The sensors are built from the settings' camera configs and render on the service's one render
+thread (GL contexts belong to the thread that made them).
+"""
 
 from __future__ import annotations
 
@@ -21,7 +23,7 @@ from asvsim.rpc.service.core import ServiceCore
 
 
 class CameraMethods(ServiceCore):
-    """Cameras and images: one `asvsim.sensors.camera.CameraSensor` per vessel, built from the"""
+    """Cameras and images: one `CameraSensor` per vessel, rendered on the one render thread."""
 
     def _camera_sensor(self, vehicle: str) -> Any:
         """The vessel's `CameraSensor` with the settings' cameras (made at the first image request)."""
@@ -109,6 +111,7 @@ class CameraMethods(ServiceCore):
         return structs.ImageResponse(image_data_uint8=payload, width=w, height=h, **common)
 
     def simGetImages(self, requests: Any, vehicle_name: Any) -> list[structs.ImageResponse]:  # noqa: N802
+        """One `ImageResponse` per request (at most 64, `MAX_IMAGE_PIXELS` pixels in all per call)."""
         reqs = wire_arg(("list", structs.ImageRequest), requests, "requests")
         if len(reqs) > 64:
             raise ValueError(f"at most 64 image requests per call, got {len(reqs)}")
@@ -125,6 +128,7 @@ class CameraMethods(ServiceCore):
             return self._on_render_thread(lambda: [self._render(vehicle, r) for r in reqs])
 
     def simGetImage(self, camera_name: Any, image_type: Any, vehicle_name: Any, annotation_name: Any) -> bytes:  # noqa: N802
+        """PNG bytes of one image of `camera_name`; one zero byte if the camera or type is not rendered."""
         req = structs.ImageRequest(
             camera_name=wire_arg("str", camera_name, "camera_name"),
             image_type=wire_arg("int", image_type, "image_type"),
@@ -135,6 +139,7 @@ class CameraMethods(ServiceCore):
         return resp.image_data_uint8 or b"\0" if resp.message else resp.image_data_uint8
 
     def simGetCameraInfo(self, camera_name: Any, vehicle_name: Any) -> structs.CameraInfo:  # noqa: N802
+        """Camera pose (NED m from the player start), horizontal FOV (deg) and projection matrix."""
         cam_name = wire_arg("str", camera_name, "camera_name")
         with self.lock:
             vehicle = self._vehicle(vehicle_name)

@@ -70,8 +70,11 @@ class ServiceCore:
         return np.zeros(3)
 
     def _spec(self, v: VehicleSettings, start: np.ndarray) -> VesselSpec:
-        """Settings X, Y are NED metres from the player start; without them the simulator's default
-        start (vessels without a pose line up behind it)."""
+        """The `VesselSpec` of a settings vehicle: settings X, Y are NED metres from the player start.
+
+        Without them the vessel gets the simulator's default start (vessels without a pose line up
+        behind it).
+        """
         if not (math.isfinite(v.x) or math.isfinite(v.y)):
             return VesselSpec(v.name, v.vehicle_type, None)
         x = start[0] + (v.x if math.isfinite(v.x) else 0.0)
@@ -107,8 +110,11 @@ class ServiceCore:
 
     @staticmethod
     def _scan_lidars(sim: Simulator) -> None:
-        """Scan every LiDAR now, so that getLidarData always has a completed scan (ASVSim keeps the
-        last one; its RL environments read a scan right after reset and reshape it to (N, 3))."""
+        """Scan every LiDAR now, so that getLidarData always has a completed scan.
+
+        ASVSim keeps the last one; its RL environments read a scan right after reset and reshape it
+        to (N, 3).
+        """
         from asvsim.sensors.lidar import Lidar
 
         for vessel in sim.vessel_names:

@@ -1,5 +1,7 @@
-"""Sensor readings: LiDAR, GNSS, IMU, and the sensors asvsim does not model (barometer,
-magnetometer, distance sensor), which answer as a vehicle without them."""
+"""Sensor readings: LiDAR, GNSS, IMU, and the sensors asvsim does not model.
+
+Those (barometer, magnetometer, distance sensor) answer as a vehicle without them.
+"""
 
 from __future__ import annotations
 
@@ -19,7 +21,7 @@ from asvsim.rpc.settings import SensorType
 
 
 class SensorMethods(ServiceCore):
-    """Sensor readings: LiDAR, GNSS, IMU, and the sensors asvsim does not model (barometer,"""
+    """Sensor readings: LiDAR, GNSS, IMU; barometer, magnetometer and distance sensor answer as absent."""
 
     def _sensor(self, vehicle: str, sensor_type: SensorType, name: Any, label: str) -> Any:
         name = wire_arg("str", name, f"{label}_name")
@@ -32,6 +34,7 @@ class SensorMethods(ServiceCore):
         return self.sim.sensors(vehicle)[settings.name]
 
     def getLidarData(self, lidar_name: Any, vehicle_name: Any) -> structs.LidarData:  # noqa: N802
+        """Last scan: points (sensor frame, m; misses at 0), labels, sensor pose on the body, stamp (ns)."""
         with self.lock:
             vehicle = self._vehicle(vehicle_name)
             sensor = self._sensor(vehicle, SensorType.LIDAR, lidar_name, "lidar")
@@ -49,6 +52,7 @@ class SensorMethods(ServiceCore):
             )
 
     def getGpsData(self, gps_name: Any, vehicle_name: Any) -> structs.GpsData:  # noqa: N802
+        """Last GNSS fix: lat, lon (deg), alt (m), eph, epv (m), NED velocity (m/s), UTC (us), validity."""
         with self.lock:
             vehicle = self._vehicle(vehicle_name)
             sensor = self._sensor(vehicle, SensorType.GPS, gps_name, "gps")
@@ -74,6 +78,7 @@ class SensorMethods(ServiceCore):
             return structs.GpsData(time_stamp=self.stamp_ns(d.time_s), gnss=report, is_valid=bool(d.is_valid))
 
     def getImuData(self, imu_name: Any, vehicle_name: Any) -> structs.ImuData:  # noqa: N802
+        """Last IMU output: NED orientation, body angular velocity (rad/s) and specific force (m/s^2)."""
         with self.lock:
             vehicle = self._vehicle(vehicle_name)
             sensor = self._sensor(vehicle, SensorType.IMU, imu_name, "IMU")
@@ -89,6 +94,7 @@ class SensorMethods(ServiceCore):
             )
 
     def getBarometerData(self, barometer_name: Any, vehicle_name: Any) -> None:  # noqa: N802
+        """Raise MethodError: asvsim models no barometer (the answer of a vehicle without one)."""
         with self.lock:
             self._vehicle(vehicle_name)
         raise MethodError(
@@ -97,6 +103,7 @@ class SensorMethods(ServiceCore):
         )
 
     def getMagnetometerData(self, magnetometer_name: Any, vehicle_name: Any) -> None:  # noqa: N802
+        """Raise MethodError: asvsim models no magnetometer (the answer of a vehicle without one)."""
         with self.lock:
             self._vehicle(vehicle_name)
         raise MethodError(
@@ -105,6 +112,7 @@ class SensorMethods(ServiceCore):
         )
 
     def getDistanceSensorData(self, distance_sensor_name: Any, vehicle_name: Any) -> None:  # noqa: N802
+        """Raise MethodError: asvsim models no distance sensor (the answer of a vehicle without one)."""
         with self.lock:
             self._vehicle(vehicle_name)
         raise MethodError(

@@ -16,6 +16,7 @@ class TimeMethods(ServiceCore):
     """Simulated time: reset, pause and the lockstep advances (the clock itself is `asvsim.rpc.clock`)."""
 
     def reset(self) -> None:
+        """Restart the simulation at t = 0 (stamps stay monotonic); added obstacles stay where they are."""
         with self.lock:
             kept = {}
             if self.config.mode == "asvsim":  # the original keeps the last controls over a reset
@@ -36,18 +37,22 @@ class TimeMethods(ServiceCore):
             self.clock.reanchor()
 
     def simPause(self, is_paused: Any) -> None:  # noqa: N802
+        """Pause (True) or resume (False) real-time stepping of the simulated clock."""
         self.clock.pause(wire_arg("bool", is_paused, "is_paused"))
 
     def simIsPaused(self) -> bool:  # noqa: N802
+        """True while the simulated clock does not advance."""
         return self.clock.paused
 
     def simContinueForTime(self, seconds: Any) -> None:  # noqa: N802
+        """Run `seconds` (s, in [0, 86400], rounded to whole physics steps) of sim time now, then stay paused."""
         s = wire_arg("f64", seconds, "seconds")
         if not (math.isfinite(s) and 0 <= s <= 86400.0):
             raise ValueError(f"seconds must be a finite number in [0, 86400], got {s!r}")
         self.clock.continue_for_steps(self.clock.steps_for(s))
 
     def simContinueForFrames(self, frames: Any) -> None:  # noqa: N802
+        """Run `frames` physics steps (in [0, 10000000]) now, then stay paused."""
         n = wire_arg("int", frames, "frames")
         if not 0 <= n <= 10_000_000:
             raise ValueError(f"frames must be an integer in [0, 10000000] (one frame = one physics step), got {n}")

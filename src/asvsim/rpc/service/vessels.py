@@ -26,6 +26,7 @@ class VesselMethods(ServiceCore):
     """The vessels: state, controls, disturbances, wind, poses, collisions and ground truth."""
 
     def getVesselState(self, vehicle_name: Any) -> structs.VesselState:  # noqa: N802
+        """Speed over ground (m/s), kinematics (NED m from the player start, m/s, m/s^2, rad/s), stamp (ns)."""
         with self.lock:
             name = self._vehicle(vehicle_name)
             st = self.sim.vessel_state(name)
@@ -34,9 +35,11 @@ class VesselMethods(ServiceCore):
             )
 
     def setVesselControls(self, vehicle_name: Any, controls: Any) -> None:  # noqa: N802
-        """10-slot normalised controls; the first K slots drive the K thrusters, clipped to the
-        allowed range as the original clips them (thrust [0, 1] ([-1, 1] for reversible thrusters
-        in paper mode), angle [0, 1])."""
+        """Set the 10-slot normalised controls; the first K slots drive the K thrusters.
+
+        The values are clipped to the allowed range as the original clips them (thrust [0, 1]
+        ([-1, 1] for reversible thrusters in paper mode), angle [0, 1]).
+        """
         c = structs.VesselControls.from_wire(controls, "controls")
         with self.lock:
             name = self._vehicle(vehicle_name)
@@ -106,6 +109,7 @@ class VesselMethods(ServiceCore):
             )
 
     def simGetVehiclePose(self, vehicle_name: Any) -> structs.Pose:  # noqa: N802
+        """The vessel's pose: position NED (m from the player start, z 0) and heading quaternion."""
         with self.lock:
             st = self.sim.vessel_state(self._vehicle(vehicle_name))
             return structs.Pose(vec3(*self._ned(np.array([*st.eta_n[:2], 0.0]))), yaw_quaternion(st.eta_n[2]))
@@ -126,10 +130,12 @@ class VesselMethods(ServiceCore):
             self.sim.set_pose(name, x, y, psi)
 
     def simGetGroundTruthKinematics(self, vehicle_name: Any) -> structs.KinematicsState:  # noqa: N802
+        """The vessel's true kinematics: NED m from the player start, m/s, m/s^2; yaw rate (rad/s)."""
         with self.lock:
             return self._kinematics(self._vehicle(vehicle_name))
 
     def simGetGroundTruthEnvironment(self, vehicle_name: Any) -> structs.EnvironmentState:  # noqa: N802
+        """Position NED (m from the player start), geodetic point (deg, deg, m), gravity (NED m/s^2)."""
         import pymap3d
 
         with self.lock:

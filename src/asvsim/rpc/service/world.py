@@ -1,5 +1,8 @@
-"""World edits and objects: added obstacles, port generation, goals, object poses and names,
-the segmentation object list and colour map."""
+"""World edits and objects.
+
+Added obstacles, port generation, goals, object poses and names, the segmentation object list and
+colour map.
+"""
 
 from __future__ import annotations
 
@@ -29,13 +32,14 @@ from asvsim.world.traffic import TrafficObject
 
 
 class WorldMethods(ServiceCore):
-    """World edits and objects: added obstacles, port generation, goals, object poses and names,"""
+    """World edits and objects: obstacles, port generation, goals, object poses and names, segmentation."""
 
     def simAddObstacle(self, pose: Any, speed: Any, obstacle_name: Any) -> bool:  # noqa: N802
         """Spawn a boat (or a buoy for name "buoy") at an Unreal pose (cm) moving at `speed` cm/s.
 
         Position (0, 0, 0): random x, y in [-100, 100] m. Orientation x=y=z=w=1: heading towards
-        Unreal point (4100, -200) cm plus a random turn in [-90, 90] deg (as the original)."""
+        Unreal point (4100, -200) cm plus a random turn in [-90, 90] deg (as the original).
+        """
         p = structs.Pose.from_wire(pose, "pose")
         v = wire_arg("f32", speed, "speed")
         kind = wire_arg("str", obstacle_name, "obstacle_name")
@@ -101,6 +105,7 @@ class WorldMethods(ServiceCore):
         return True
 
     def activateGeneration(self, landscape: Any) -> bool:  # noqa: N802
+        """Enable generatePortTerrain (`landscape` is only checked); True."""
         wire_arg("bool", landscape, "landscape")
         with self.lock:
             self.generation_active = True
@@ -116,9 +121,12 @@ class WorldMethods(ServiceCore):
         mind: Any,
         maxd: Any,
     ) -> bool:
-        """Generate a port channel: `length` segments, turns in [mina, maxa] deg, segment lengths in
-        [mind, maxd] cm, from `seed`; the vessels restart at the channel entrance. False before
-        activateGeneration (as the original without its generation manager)."""
+        """Generate a port channel from `seed`; the vessels restart at the channel entrance.
+
+        The channel has `length` segments, turns in [mina, maxa] deg and segment lengths in
+        [mind, maxd] cm. False before activateGeneration (as the original without its generation
+        manager).
+        """
         kind = wire_arg("str", type, "type")
         s = wire_arg("int", seed, "seed")
         n = wire_arg("int", length, "length")
@@ -160,8 +168,11 @@ class WorldMethods(ServiceCore):
         return True
 
     def getGoal(self, distance: Any, initial_location: Any) -> list[structs.Vector2r]:  # noqa: N802
-        """[goal, left, right] of channel section `distance`, metres relative to `initial_location`
-        (or to the vessel when it is (0, 0)); an unreachable section gives points at (0, 0)."""
+        """[goal, left, right] of channel section `distance`, metres relative to `initial_location`.
+
+        The points are relative to the vessel when `initial_location` is (0, 0); an unreachable
+        section gives points at (0, 0).
+        """
         k = wire_arg("int", distance, "distance")
         loc = wire_location(initial_location, "initial_location")
         with self.lock:
@@ -204,6 +215,11 @@ class WorldMethods(ServiceCore):
         return None
 
     def simGetObjectPose(self, object_name: Any, ned: Any) -> structs.Pose:  # noqa: N802
+        """Pose of a vessel, traffic object or scene object; a NaN pose if the name is unknown.
+
+        Position NED in m from the player start if `ned`, else world cm with z up (Unreal); heading
+        as a quaternion.
+        """
         name = wire_arg("str", object_name, "object_name")
         use_ned = wire_arg("bool", ned, "ned")
         with self.lock:
@@ -238,6 +254,7 @@ class WorldMethods(ServiceCore):
         return False
 
     def simListSceneObjects(self, name_regex: Any) -> list[str]:  # noqa: N802
+        """Names of the scene objects, vessels and traffic that `name_regex` matches whole, in that order."""
         pattern = wire_arg("str", name_regex, "name_regex")
         compile_pattern(pattern)  # a bad pattern is refused before the lock is taken
         with self.lock:
@@ -252,6 +269,7 @@ class WorldMethods(ServiceCore):
             return segmentation_names(self.sim.all_objects())
 
     def simGetInstanceSegmentationColorMap(self) -> list[structs.Vector3r]:  # noqa: N802
+        """RGB (0-255) of segmentation ids 0 .. N + 1 (sky, water, then the N objects)."""
         from asvsim.sensors.camera import segmentation_colormap
 
         with self.lock:
