@@ -85,6 +85,9 @@ def test_relative_environment_resolves_from_the_scenario_folder(tmp_path: Path):
         (["pcg", "--length", "1e300", "1e300"], "pcg length_m: (1e+300, 1e+300) outside the allowed range"),
         (["pcg", "--segments", "100000000"], "pcg segments: must be an integer in [1, 1000]"),
         (["trial", "speed", "--vessel", "milliampere", "--plot", "."], "--plot: path '.' must name a file"),
+        (["serve", "--clock-speed", "1e12"], "--clock-speed must be in (0, 1e+06]"),
+        (["serve", "--max-request-mb", "nan"], "--max-request-mb must be in [0.001, 1024] MiB, got nan"),
+        (["serve", "--physics-dt", "0"], "--physics-dt must be in [0.0001, 0.5] s"),
     ],
 )
 def test_bad_arguments_fail_before_anything_runs(tmp_path: Path, args, message):

@@ -41,7 +41,7 @@ def test_dwa_with_radar_map_reaches_every_waypoint_without_collision(dwa_radar_r
 
 def test_radar_obstacle_map_is_aligned_with_the_world(channel):
     from asvsim.sensors.frames import BodyPose
-    from asvsim.sensors.radar import Radar
+    from asvsim.sensors.radar.sensor import Radar
     from asvsim.sensors.raycast import SceneCaster
 
     cfg = ChannelRunConfig()

@@ -193,7 +193,7 @@ def test_bad_requests_answer_errors_and_change_nothing(served):
         ),
         (
             lambda: c.setDisturbanceControls("", airsim.DisturbanceControls(0, 0, 25.0, 0)),
-            "controls.current_velocity must be in [-20, 20] m/s",
+            "controls.current_velocity must be in [-10, 10] m/s",
         ),
         (
             lambda: c.setDisturbanceControls("", airsim.DisturbanceControls(0, math.nan, 0, 0)),

@@ -14,8 +14,8 @@ from asvsim.rpc.settings import (
     parse_settings,
 )
 from asvsim.sensors.factory import sensor_cfg_from_table
-from asvsim.sensors.gnss_cfg import GnssCfg
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.gnss.config import GnssCfg
+from asvsim.sensors.lidar.config import LidarCfg
 
 # The settings of ASVSim's RL documentation (reference §4.2), with the doc's lowercase "range".
 RL_DOC = {

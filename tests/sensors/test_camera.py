@@ -7,7 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from asvsim.sensors.camera import (
+from asvsim.sensors.camera.render import Lighting, Renderer, View
+from asvsim.sensors.camera.sensor import (
     SEG_OBJECT_OFFSET,
     SEG_SKY,
     SEG_WATER,
@@ -21,7 +22,6 @@ from asvsim.sensors.camera import (
     segmentation_colormap,
     segmentation_names,
 )
-from asvsim.sensors.camera_render import Lighting, Renderer, View
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 
 try:

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from asvsim.sensors.camera_labels import (
+from asvsim.sensors.camera.labels import (
     Box3D,
     box3d_corners,
     box3d_from_mesh,
@@ -14,7 +14,7 @@ from asvsim.sensors.camera_labels import (
     instance_masks,
     project_points,
 )
-from asvsim.sensors.camera_render import View
+from asvsim.sensors.camera.render import View
 from asvsim.world.scene import hull_mesh
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from asvsim.sensors.camera import SEG_OBJECT_OFFSET, CameraSensor
+from asvsim.sensors.camera.sensor import SEG_OBJECT_OFFSET, CameraSensor
 from asvsim.sim.simulator import Simulator
 
 try:

@@ -9,7 +9,7 @@ import pytest
 
 from asvsim.sensors import Gnss, Imu, Lidar, Radar
 from asvsim.sensors.factory import sensor_from_airsim, sensor_from_table
-from asvsim.sensors.gnss_cfg import GeoOrigin
+from asvsim.sensors.gnss.config import GeoOrigin
 
 
 def test_airsim_blocks_by_sensor_type():

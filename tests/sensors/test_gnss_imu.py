@@ -10,11 +10,11 @@ import pymap3d
 import pytest
 
 from asvsim.sensors.frames import BodyPose, SensorMount, quaternion_from_euler, rotation_from_euler
-from asvsim.sensors.gnss import Gnss, accuracy_at, fix_type_for, geodetic_to_ned, ned_to_geodetic
-from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
-from asvsim.sensors.gnss_data import GnssFixType
-from asvsim.sensors.imu import Imu, kinematics_3dof
-from asvsim.sensors.imu_cfg import GRAVITY, ImuCfg
+from asvsim.sensors.gnss.config import GeoOrigin, GnssCfg
+from asvsim.sensors.gnss.data import GnssFixType
+from asvsim.sensors.gnss.sensor import Gnss, accuracy_at, fix_type_for, geodetic_to_ned, ned_to_geodetic
+from asvsim.sensors.imu.config import GRAVITY, ImuCfg
+from asvsim.sensors.imu.sensor import Imu, kinematics_3dof
 
 ORIGIN = GeoOrigin(latitude_deg=51.2194, longitude_deg=4.4025, altitude_m=10.0)  # Antwerp
 

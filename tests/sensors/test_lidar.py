@@ -9,9 +9,9 @@ import pytest
 from _sensor_meshes import box, signed_volume
 
 from asvsim.sensors.frames import BodyPose, SensorMount
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
-from asvsim.sensors.lidar_pattern import azimuths_rad, elevations_rad, ray_angles_rad, scan_pattern
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.pattern import azimuths_rad, elevations_rad, ray_angles_rad, scan_pattern
+from asvsim.sensors.lidar.sensor import Lidar
 from asvsim.sensors.raycast import SceneCaster
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from asvsim.sensors.lidar_prism import PrismLidar
+from asvsim.sensors.lidar.prism import PrismLidar
 
 EL = np.radians(np.linspace(-2.0, -10.0, 8))  # top channel first
 
@@ -76,8 +76,8 @@ def test_fast_path_equals_full_min_over_channels_random():
 
 def test_scan_objects_agrees_with_embree_in_a_pcg_port_with_traffic():
     from asvsim.sensors.frames import BodyPose, SensorMount
-    from asvsim.sensors.lidar import Lidar
-    from asvsim.sensors.lidar_cfg import LidarCfg
+    from asvsim.sensors.lidar.config import LidarCfg
+    from asvsim.sensors.lidar.sensor import Lidar
     from asvsim.sensors.world_view import CasterCache
     from asvsim.sim import Simulator
 

@@ -11,10 +11,8 @@ from _sensor_meshes import box
 from scipy import stats
 
 from asvsim.sensors.frames import BodyPose
-from asvsim.sensors.radar import Radar, RadarRenderer
-from asvsim.sensors.radar_asvsim import normalise_points, simulate_psf
-from asvsim.sensors.radar_cfg import C_LIGHT, ClutterCfg, RadarCfg
-from asvsim.sensors.radar_clutter import (
+from asvsim.sensors.radar.asvsim_image import normalise_points, simulate_psf
+from asvsim.sensors.radar.clutter import (
     clutter_to_noise,
     git_sigma0,
     k_intensity_cdf,
@@ -23,7 +21,9 @@ from asvsim.sensors.radar_clutter import (
     upwind_ratio,
     ward_k_shape,
 )
-from asvsim.sensors.radar_psf import pixel_centres_m, render_cartesian
+from asvsim.sensors.radar.config import C_LIGHT, ClutterCfg, RadarCfg
+from asvsim.sensors.radar.psf import pixel_centres_m, render_cartesian
+from asvsim.sensors.radar.sensor import Radar, RadarRenderer
 from asvsim.sensors.raycast import SceneCaster
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 

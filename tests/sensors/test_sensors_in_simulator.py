@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from asvsim.sensors import CasterCache, Gnss, Imu, Lidar, LidarCfg, Radar, RadarCfg, SensorMount
-from asvsim.sensors.gnss import geodetic_to_ned
+from asvsim.sensors.gnss.sensor import geodetic_to_ned
 from asvsim.sim import Simulator, VesselSpec
 from asvsim.world.environments import build_world
 

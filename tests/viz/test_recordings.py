@@ -12,8 +12,8 @@ import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.sensor import Lidar
 from asvsim.sim import Simulator
 from asvsim.viz.mcap_sink import McapSink, read_topics
 from asvsim.viz.recorder import RunRecorder

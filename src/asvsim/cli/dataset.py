@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
         radar=not args.no_radar,
         box_classes=tuple(c.strip() for c in args.box_classes.split(",") if c.strip()),
     )
-    from asvsim.sensors.camera_render import RenderUnavailable
+    from asvsim.sensors.camera.render import RenderUnavailable
 
     try:
         manifest = generate_dataset(

@@ -64,6 +64,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+#: Fastest clock accepted, simulated seconds per wall second (the settings' ClockSpeed cap).
+MAX_CLOCK_SPEED = 1.0e6
+
+
 def run(args: argparse.Namespace) -> int:
     """Build the service, serve until interrupted; returns the exit status."""
     from asvsim.rpc.server import RpcServer
@@ -71,8 +75,14 @@ def run(args: argparse.Namespace) -> int:
     from asvsim.rpc.settings import default_settings, load_settings
 
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s")
-    if args.clock_speed is not None and not args.clock_speed > 0:
-        raise ValueError(f"--clock-speed must be > 0, got {args.clock_speed}")
+    from asvsim.dynamics.limits import check_physics_dt, check_range
+
+    if args.clock_speed is not None:
+        check_range("--clock-speed", args.clock_speed, 0.0, MAX_CLOCK_SPEED, "simulated s per wall s", lo_open=True)
+    if args.physics_dt is not None:
+        check_physics_dt(args.physics_dt, "--physics-dt")
+    check_range("--max-request-mb", args.max_request_mb, 0.001, 1024.0, "MiB")
+    check_range("--max-response-mb", args.max_response_mb, 0.001, 1024.0, "MiB")
     settings = load_settings(args.settings) if args.settings else default_settings()
     for key in settings.unknown_keys:
         print(f"asvsim serve: warning: settings key {key} is not known and is ignored")
@@ -96,7 +106,10 @@ def run(args: argparse.Namespace) -> int:
         max_response_bytes=int(args.max_response_mb * 2**20),
     )
     service.bind(server)
-    server.listen()
+    try:
+        server.listen()
+    except OSError as exc:  # not an address of this machine, a port in use, a privileged port
+        raise ValueError(f"--host/--port: cannot listen on {host}:{port}: {exc.strerror or exc}") from None
     bound = server.address
     print(
         f"{server_version_string()} serving {', '.join(service.sim.vessel_names)} in "

@@ -69,6 +69,6 @@ def write_png(filename: str | Path, image: np.ndarray) -> None:
 
 def segmentation_colormap(n: int = 65536) -> np.ndarray:
     """(n, 3) uint8: row i is the instance-segmentation colour of object i, as the server paints it."""
-    from asvsim.sensors.camera import segmentation_colormap as _colormap
+    from asvsim.sensors.camera.sensor import segmentation_colormap as _colormap
 
     return np.array(_colormap(n), dtype=np.int32)

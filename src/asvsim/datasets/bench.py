@@ -20,7 +20,7 @@ def run_benchmark(frames: int = 60, dataset_frames: int = 12) -> dict:
     """Run the camera benchmark; returns the figures as a dict."""
     from asvsim.datasets.generate import DatasetConfig, generate_dataset
     from asvsim.datasets.scenarios import scenario_world
-    from asvsim.sensors.camera import CameraConfig, CameraRig
+    from asvsim.sensors.camera.sensor import CameraConfig, CameraRig
     from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh
 
     scene = scenario_world("port").scene

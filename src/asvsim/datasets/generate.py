@@ -62,7 +62,9 @@ from asvsim.datasets.merge import write_coco, write_nav_csv
 from asvsim.datasets.scenarios import load_scenario
 from asvsim.datasets.workers import MAX_WORKERS, connect_ray, count_done, run_local, run_ray, todo_chunks
 from asvsim.dynamics import VesselDynamics
-from asvsim.sensors.camera import (
+from asvsim.sensors.camera.labels import Box3D, box3d_corners, box3d_from_mesh, boxes_from_ids, project_points
+from asvsim.sensors.camera.render import Lighting
+from asvsim.sensors.camera.sensor import (
     SEG_OBJECT_OFFSET,
     CameraConfig,
     CameraRig,
@@ -71,8 +73,6 @@ from asvsim.sensors.camera import (
     segmentation_colormap,
     segmentation_names,
 )
-from asvsim.sensors.camera_labels import Box3D, box3d_corners, box3d_from_mesh, boxes_from_ids, project_points
-from asvsim.sensors.camera_render import Lighting
 from asvsim.sim.core import VesselSlot, WorldCore, WorldStatic
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 from asvsim.world.traffic import TrafficObject
@@ -123,7 +123,7 @@ class DatasetConfig:
         speed_mps: ego speed along the path, m/s, > 0.
         time_of_day_h: local solar time, hours in [0, 24) [--time-of-day].
         visibility_m: fog visibility, metres, > 0 [--visibility].
-        lidar: also write LiDAR scans (when `asvsim.sensors.lidar` is available) [--no-lidar].
+        lidar: also write LiDAR scans (when `asvsim.sensors.lidar.sensor` is available) [--no-lidar].
         radar: also write radar images (when `asvsim.sensors` provides a radar) [--no-radar].
         box_classes: semantic classes that get 2-D/3-D boxes, COCO and YOLO labels [--box-classes].
         randomize_light: draw each frame's time of day (uniform 06:30-17:30) and visibility
@@ -322,8 +322,8 @@ class DatasetWorld:
     def _make_lidar(self):  # noqa: ANN202
         try:
             from asvsim.sensors.frames import SensorMount
-            from asvsim.sensors.lidar import Lidar
-            from asvsim.sensors.lidar_cfg import LidarCfg
+            from asvsim.sensors.lidar.config import LidarCfg
+            from asvsim.sensors.lidar.sensor import Lidar
             from asvsim.sensors.raycast import SceneCaster
         except ImportError:
             return None
@@ -333,8 +333,8 @@ class DatasetWorld:
     def _make_radar(self):  # noqa: ANN202
         try:
             from asvsim.sensors.frames import SensorMount
-            from asvsim.sensors.radar import Radar
-            from asvsim.sensors.radar_cfg import RadarCfg
+            from asvsim.sensors.radar.config import RadarCfg
+            from asvsim.sensors.radar.sensor import Radar
             from asvsim.sensors.raycast import SceneCaster
         except ImportError:
             return None
@@ -348,9 +348,9 @@ class DatasetWorld:
 
     def _make_nav(self):  # noqa: ANN202
         try:
-            from asvsim.sensors.gnss import ned_to_geodetic
-            from asvsim.sensors.gnss_cfg import GnssCfg
-            from asvsim.sensors.imu import Imu
+            from asvsim.sensors.gnss.config import GnssCfg
+            from asvsim.sensors.gnss.sensor import ned_to_geodetic
+            from asvsim.sensors.imu.sensor import Imu
         except ImportError:
             return None
         return ned_to_geodetic, GnssCfg().origin, Imu

@@ -3,7 +3,7 @@
 * `single_env_steps_per_s`: `PortNavigationEnv` (Simulator + Embree LiDAR, 3,600 rays) with a
   constant cruise action, resets included;
 * `vector_env_64_steps_per_s`: `PortNavigationVectorEnv(64)` (the world core with 64 worlds, 2.5-D
-  prism LiDAR of `asvsim.sensors.lidar_prism`, 3,600 rays per env), env-steps (64 per batch step)
+  prism LiDAR of `asvsim.sensors.lidar.prism`, 3,600 rays per env), env-steps (64 per batch step)
   per second, autoresets included.
 
 Both run on the calling process's threads; the paper's set-up ran at 4 Hz (real time).

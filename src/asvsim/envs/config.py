@@ -17,7 +17,7 @@ from typing import Literal
 
 from asvsim.dynamics import MODES, PhysicsMode
 from asvsim.sensors.frames import SensorMount
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.lidar.config import LidarCfg
 
 ActionKind = Literal["paper", "bow", "reverse", "bow_reverse"]
 ACTION_KINDS: tuple[str, ...] = ("paper", "bow", "reverse", "bow_reverse")

@@ -60,8 +60,8 @@ from asvsim.envs.episode import (
 from asvsim.envs.observation import obs_size, pool_sectors, port_observation, waypoint_triplet
 from asvsim.envs.reward import TERM_NAMES, advance_waypoints, reward_terms, total
 from asvsim.sensors.frames import BodyPose
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.sensor import Lidar
 from asvsim.sensors.world_view import CasterCache
 from asvsim.sim import Simulator
 from asvsim.sim.scenario import VesselSpec

@@ -45,8 +45,8 @@ import gymnasium as gym
 import numpy as np
 
 from asvsim.sensors.frames import BodyPose, SensorMount
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.sensor import Lidar
 from asvsim.sim import Simulator
 from asvsim.sim.scenario import VesselSpec
 

@@ -9,7 +9,7 @@ It runs the same world core as `PortNavigationEnv` (`asvsim.sim.core.WorldCore`,
 world inside `Simulator`, here with N): the core integrates the vessels (grouped by vessel variant
 under domain randomisation), moves the traffic, tests contacts and applies the "stop" response.
 This module only adds the episode plans (`asvsim.envs.episode`), the 2.5-D prism LiDAR
-(`asvsim.sensors.lidar_prism`, the planar reduction of the Embree LiDAR the single env uses) and
+(`asvsim.sensors.lidar.prism`, the planar reduction of the Embree LiDAR the single env uses) and
 the shared observation and reward functions (`asvsim.envs.observation` / `.reward`).
 
 Sub-environment i is seeded with `seed + i` (as Gymnasium's SyncVectorEnv), so for the same seeds
@@ -43,8 +43,8 @@ from asvsim.envs.episode import (
 from asvsim.envs.observation import pool_sectors, port_observation, waypoint_triplet
 from asvsim.envs.port_navigation import EGO, lidar_cfg, spaces_for
 from asvsim.envs.reward import TERM_NAMES, advance_waypoints, reward_terms, total
-from asvsim.sensors.lidar_pattern import ray_angles_rad
-from asvsim.sensors.lidar_prism import PrismLidar
+from asvsim.sensors.lidar.pattern import ray_angles_rad
+from asvsim.sensors.lidar.prism import PrismLidar
 from asvsim.sim.core import VesselSlot, WorldCore, WorldStatic
 from asvsim.vessels import get_vessel
 from asvsim.world.scene import SemanticClass, hull_footprint

@@ -182,7 +182,7 @@ def radar_obstacle_map(
 
 def _radar_cfg(cfg: ChannelRunConfig) -> Any:
     from asvsim.sensors.frames import SensorMount
-    from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
+    from asvsim.sensors.radar.config import ClutterCfg, RadarCfg
 
     return RadarCfg(
         name="radar",
@@ -234,7 +234,7 @@ def run_channel(
     radar = None
     outline = None
     if cfg.obstacles == "radar":
-        from asvsim.sensors.radar import Radar
+        from asvsim.sensors.radar.sensor import Radar
 
         radar = Radar(_radar_cfg(cfg))
         sim.attach_sensor(name, radar)

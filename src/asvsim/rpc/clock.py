@@ -144,7 +144,11 @@ class SimClock:
                 behind = target - self.steps
                 if behind > 0:
                     n = min(behind, self.max_batch)
-                    self._step_fn(n)
+                    try:
+                        self._step_fn(n)
+                    except Exception:  # noqa: BLE001 - the step function has recorded and logged the failure
+                        self._paused = True
+                        return
                     self.steps += n
                     backlog = target - self.steps
                     if backlog * wall_per_step > 1.0:  # more than a second behind: drop it

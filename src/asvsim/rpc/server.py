@@ -64,6 +64,11 @@ class _Peer:
 _POLL_S = 0.25
 
 
+def method_arity(func: Callable[..., Any]) -> int:
+    """The number of positional parameters of `func` (what rpclib's arity check compares)."""
+    return _arity(func)
+
+
 def _arity(func: Callable[..., Any]) -> int:
     params = inspect.signature(func).parameters.values()
     return sum(1 for p in params if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD))

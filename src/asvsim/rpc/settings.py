@@ -23,13 +23,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from asvsim.sensors.camera_cfg import CameraConfig, CaptureCfg, ImageType  # noqa: F401 (ImageType: re-exported)
+from asvsim.sensors.camera.config import CameraConfig, CaptureCfg, ImageType  # noqa: F401 (ImageType: re-exported)
 from asvsim.sensors.config_check import POSE_KEYS, VIEW_KEYS, BlockReader
 from asvsim.sensors.factory import sensor_cfg_from_airsim
 from asvsim.sensors.frames import SensorMount
-from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
-from asvsim.sensors.imu_cfg import ImuCfg
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.gnss.config import GeoOrigin, GnssCfg
+from asvsim.sensors.imu.config import ImuCfg
+from asvsim.sensors.lidar.config import LidarCfg
 
 VEHICLE_TYPES = {
     "milliampere": "milliampere",

@@ -1,25 +1,25 @@
-"""asvsim.sensors: LiDAR, marine radar, GNSS and IMU, each a config / sensor / data triple.
+"""asvsim.sensors: LiDAR, marine radar, cameras, GNSS and IMU, each a config / sensor / data triple.
 
-| sensor | config | sensor | data |
-|---|---|---|---|
-| LiDAR | `LidarCfg` (`lidar_cfg`) | `Lidar` (`lidar`) | `LidarData`, `AirSimLidarData` (`lidar_data`) |
-| radar | `RadarCfg`, `ClutterCfg` (`radar_cfg`) | `Radar` (`radar`) | `RadarData` (`radar_data`), `RadarDetections` |
-| GNSS | `GnssCfg`, `GeoOrigin` (`gnss_cfg`) | `Gnss` (`gnss`) | `GnssData`, `GnssFixType` (`gnss_data`) |
-| IMU | `ImuCfg` (`imu_cfg`) | `Imu` (`imu`) | `ImuData` (`imu_data`) |
-| camera | `CameraConfig` (`camera_cfg`) | `CameraSensor`, `CameraRig` (`camera`) | `CameraData` (`camera_data`) |
+One subpackage per sensor, each with `config`, `sensor` and `data` modules:
 
-The camera's `ImageType` lives in `camera_cfg`, a sensor update's `CameraCaptures` in `camera_data`.
+| sensor | config | sensor | data | more |
+|---|---|---|---|---|
+| `lidar/` | `LidarCfg` | `Lidar` | `LidarData`, `AirSimLidarData` | `pattern` (scan pattern), `prism` (2.5-D backend) |
+| `radar/` | `RadarCfg`, `ClutterCfg` | `Radar` | `RadarData` | `detect`, `psf`, `clutter`, `asvsim_image` |
+| `camera/` | `CameraConfig`, `ImageType` | `CameraSensor`, `CameraRig` | `CameraData`, `CameraCaptures` | `render` |
+| `gnss/` | `GnssCfg`, `GeoOrigin` | `Gnss` | `GnssData`, `GnssFixType` | |
+| `imu/` | `ImuCfg` | `Imu` | `ImuData` | |
+
 Every sensor has `name`, `update_period_s`, `reset()`, `update(sim, vessel_name, t)` (the
 `asvsim.sim.Sensor` protocol), a simulator-free `measure(...)` and `data` (the last output).
-Pure parts: `lidar_pattern.scan_pattern(cfg)`, `radar_psf` (PSF renderers), `radar_clutter`
-(GIT sigma0, K-distribution), `radar_asvsim.simulate_psf` (the original image), `raycast`
-(Embree casters), `frames` (mounts, poses, quaternions), `factory` (the one path from AirSim
-settings blocks, scenario tables and Python configs to sensors), `config_check` (the reader and
-error type every config's validation uses). Frames: world NED, body x forward
-y starboard z down; SI units inside, AirSim units only in the `from_airsim_settings` builders.
+Shared by all: `raycast` (Embree casters), `frames` (mounts, poses, quaternions), `world_view` (what
+a sensor sees of the simulator), `factory` (the one path from AirSim settings blocks, scenario
+tables and Python configs to sensors), `config_check` (the reader and error type every config's
+validation uses), `base` (`SensorBase`). Frames: world NED, body x forward y starboard z down; SI
+units inside, AirSim units only in the `from_airsim_settings` builders.
 """
 
-from asvsim.sensors.camera import (
+from asvsim.sensors.camera.sensor import (
     CameraCaptures,
     CameraConfig,
     CameraData,
@@ -39,20 +39,20 @@ from asvsim.sensors.factory import (
     sensors_from_tables,
 )
 from asvsim.sensors.frames import BodyPose, SensorMount
-from asvsim.sensors.gnss import Gnss
-from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
-from asvsim.sensors.gnss_data import GnssData, GnssFixType
-from asvsim.sensors.imu import Imu
-from asvsim.sensors.imu_cfg import ImuCfg
-from asvsim.sensors.imu_data import ImuData
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
-from asvsim.sensors.lidar_data import AirSimLidarData, LidarData
-from asvsim.sensors.lidar_pattern import scan_pattern
-from asvsim.sensors.radar import Radar
-from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
-from asvsim.sensors.radar_data import RadarData
-from asvsim.sensors.radar_detect import RadarDetections
+from asvsim.sensors.gnss.config import GeoOrigin, GnssCfg
+from asvsim.sensors.gnss.data import GnssData, GnssFixType
+from asvsim.sensors.gnss.sensor import Gnss
+from asvsim.sensors.imu.config import ImuCfg
+from asvsim.sensors.imu.data import ImuData
+from asvsim.sensors.imu.sensor import Imu
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.data import AirSimLidarData, LidarData
+from asvsim.sensors.lidar.pattern import scan_pattern
+from asvsim.sensors.lidar.sensor import Lidar
+from asvsim.sensors.radar.config import ClutterCfg, RadarCfg
+from asvsim.sensors.radar.data import RadarData
+from asvsim.sensors.radar.detect import RadarDetections
+from asvsim.sensors.radar.sensor import Radar
 from asvsim.sensors.raycast import MeshCaster, RayHits, SceneCaster
 from asvsim.sensors.world_view import CasterCache
 

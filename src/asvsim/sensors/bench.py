@@ -13,11 +13,11 @@ from collections.abc import Callable
 import numpy as np
 
 from asvsim.sensors.frames import BodyPose, SensorMount
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
-from asvsim.sensors.radar import Radar, RadarRenderer
-from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
-from asvsim.sensors.radar_psf import render_cartesian
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.sensor import Lidar
+from asvsim.sensors.radar.config import ClutterCfg, RadarCfg
+from asvsim.sensors.radar.psf import render_cartesian
+from asvsim.sensors.radar.sensor import Radar, RadarRenderer
 from asvsim.sensors.raycast import SceneCaster
 from asvsim.world.environments import load_world
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, hull_mesh

@@ -25,16 +25,18 @@ from typing import Any
 
 import numpy as np
 
-from asvsim.sensors import gnss_cfg, imu_cfg, lidar_cfg
 from asvsim.sensors.config_check import COMMON_KEYS, SENSOR_IGNORED_KEYS
-from asvsim.sensors.gnss import Gnss
-from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
-from asvsim.sensors.imu import Imu
-from asvsim.sensors.imu_cfg import ImuCfg
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
-from asvsim.sensors.radar import Radar
-from asvsim.sensors.radar_cfg import RadarCfg
+from asvsim.sensors.gnss import config as gnss_cfg
+from asvsim.sensors.gnss.config import GeoOrigin, GnssCfg
+from asvsim.sensors.gnss.sensor import Gnss
+from asvsim.sensors.imu import config as imu_cfg
+from asvsim.sensors.imu.config import ImuCfg
+from asvsim.sensors.imu.sensor import Imu
+from asvsim.sensors.lidar import config as lidar_cfg
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.sensor import Lidar
+from asvsim.sensors.radar.config import RadarCfg
+from asvsim.sensors.radar.sensor import Radar
 from asvsim.sensors.world_view import CasterCache
 
 #: Every key an AirSim block (or a scenario table) of each sensor type may have.

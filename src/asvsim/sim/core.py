@@ -40,6 +40,7 @@ import numpy as np
 import shapely
 
 from asvsim.dynamics import Disturbances, PhysicsMode, VesselDynamics
+from asvsim.dynamics.limits import SimulationDiverged
 from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
 from asvsim.sim.contacts import detect_contacts, screen_contacts
 from asvsim.sim.types import CollisionInfo
@@ -145,6 +146,7 @@ class WorldCore:
         if collision_response not in ("stop", "none"):
             raise ValueError(f"collision_response: must be 'stop' or 'none', got {collision_response!r}")
         self.n_worlds = int(n_worlds)
+        self._diverged: str | None = None  # why the state became non-finite (steps refuse from then on)
         self.vessel_names = tuple(vessel_names)
         self.n_vessels = len(self.vessel_names)
         self.physics_dt = float(physics_dt)
@@ -411,6 +413,7 @@ class WorldCore:
     # ------------------------------------------------------------------ state
     def reset_world(self, b: int, eta0_n: np.ndarray) -> None:
         """World b back to t = 0: vessels at `eta0_n` (V, 3) at rest, neutral commands, clear latches."""
+        self._diverged = None
         self.steps[b] = 0
         for v in range(self.n_vessels):
             s = self.slot(b, v)
@@ -450,6 +453,7 @@ class WorldCore:
 
     def set_state(self, state: dict) -> None:
         """Return to a `get_state` copy (model unchanged, broad phase forgotten)."""
+        self._diverged = None
         if state["x"].shape != self.x.shape:
             raise ValueError("restore: snapshot is from a simulator with other vessels")
         self.x[:] = state["x"]
@@ -597,7 +601,13 @@ class WorldCore:
         )  # fmt: skip
 
     def step(self, nsteps: int = 1) -> None:
-        """Advance every world `nsteps` physics steps (contacts tested after each one)."""
+        """Advance every world `nsteps` physics steps (contacts tested after each one).
+
+        Raises:
+            SimulationDiverged: a vessel's state became non-finite (named, with the time).
+        """
+        if self._diverged is not None:
+            raise SimulationDiverged(self._diverged)
         if nsteps == 1:
             self._single_step(None)
             return
@@ -612,9 +622,26 @@ class WorldCore:
                 self._chunk_step(k)
             left -= k
 
+    def _check_finite(self) -> None:
+        """Raise `SimulationDiverged` naming the first vessel whose state is not finite."""
+        x = self.x
+        if math.isfinite(float(np.add.reduce(x, axis=None))):  # cheap: any NaN or inf makes the sum non-finite
+            return
+        bad = ~np.isfinite(x).all(axis=1)
+        if not bad.any():
+            return  # finite values whose sum overflowed
+        row = int(np.flatnonzero(bad)[0])
+        b, v = divmod(row, self.n_vessels)
+        self._diverged = (
+            f"the state of vessel {self.vessel_names[v]!r} (world {b}) became non-finite by t = {self.time_s(b):.3f} s;"
+            " the disturbances, commands or physics step are outside what the model can integrate"
+        )
+        raise SimulationDiverged(self._diverged)
+
     def _single_step(self, worlds: np.ndarray | None) -> None:
         before = self.x[:, 0:3].copy()
         self._integrate(worlds, 1)
+        self._check_finite()  # before the contact tests read the new positions
         if worlds is None:
             if self.n_worlds == 1:
                 self.steps[0] += 1
@@ -645,6 +672,7 @@ class WorldCore:
         memory0 = (list(self.budget), list(self.last_x), list(self.last_y))
         self._integrate(None if len(slow_w) == 0 else chunk_w, k)
         self.steps[chunk_w] += k
+        self._check_finite()
         near_w = screen_contacts(self, chunk_w, x0, steps0, k)
         self._backoff[near_w] = _BACKOFF_CHUNKS
         redo = np.union1d(near_w, slow_w).astype(np.int64)

@@ -20,10 +20,10 @@ import numpy as np
 
 
 def _port_sim() -> Any:
-    from asvsim.sensors.lidar import Lidar
-    from asvsim.sensors.lidar_cfg import LidarCfg
-    from asvsim.sensors.radar import Radar
-    from asvsim.sensors.radar_cfg import RadarCfg
+    from asvsim.sensors.lidar.config import LidarCfg
+    from asvsim.sensors.lidar.sensor import Lidar
+    from asvsim.sensors.radar.config import RadarCfg
+    from asvsim.sensors.radar.sensor import Radar
     from asvsim.sim import Simulator
 
     sim = Simulator.from_scenario("port", seed=0)

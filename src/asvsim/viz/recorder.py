@@ -96,8 +96,8 @@ def _latest(sensor: Any) -> Any:
 
 def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
     """The latest data of the ego's attached sensors by kind: lidar, radar, cameras, gnss."""
-    from asvsim.sensors.lidar_data import LidarData
-    from asvsim.sensors.radar_data import RadarData
+    from asvsim.sensors.lidar.data import LidarData
+    from asvsim.sensors.radar.data import RadarData
 
     out: dict[str, Any] = {"lidar": None, "radar": None, "cameras": {}, "gnss": None}
     for sensor in sim.sensors(ego).values():

@@ -27,7 +27,9 @@ Layout (one module per seam; `VesselService` joins the method groups):
 
 from __future__ import annotations
 
-from asvsim.rpc.server import RpcServer
+from typing import Any
+
+from asvsim.rpc.server import MethodError, RpcServer, method_arity
 from asvsim.rpc.service.cameras import CameraMethods
 from asvsim.rpc.service.common import (
     GRAVITY,
@@ -71,6 +73,19 @@ class VesselService(SessionMethods, TimeMethods, VesselMethods, WorldMethods, Se
     )  # fmt: skip
 
     def bind(self, server: RpcServer) -> None:
-        """Register every method (its Python method of the same name) on `server`."""
+        """Register every method (its Python method of the same name) on `server`.
+
+        Once the simulation has failed (`failure`), every call answers with that failure as an
+        rpclib-style error.
+        """
         for name in self.METHODS:
-            server.bind(name, getattr(self, name))
+            method = getattr(self, name)
+            server.bind(name, self._guarded(method), arity=method_arity(method))
+
+    def _guarded(self, method: Any) -> Any:
+        def call(*args: Any) -> Any:
+            if self.failure is not None:
+                raise MethodError(self.failure)
+            return method(*args)
+
+        return call

@@ -30,7 +30,7 @@ class CameraMethods(ServiceCore):
         if vehicle in self._cameras:
             return self._cameras[vehicle]
         try:
-            from asvsim.sensors.camera import CameraSensor
+            from asvsim.sensors.camera.sensor import CameraSensor
         except ImportError as exc:
             raise MethodError(f"cameras are not available in this asvsim build ({exc})") from exc
         cams = [c.config_for(0) for c in self._vehicles[vehicle].cameras]
@@ -49,7 +49,7 @@ class CameraMethods(ServiceCore):
         return None
 
     def _render(self, vehicle: str, req: structs.ImageRequest) -> structs.ImageResponse:
-        from asvsim.sensors.camera import SUPPORTED_IMAGE_TYPES
+        from asvsim.sensors.camera.sensor import SUPPORTED_IMAGE_TYPES
 
         cam = self._camera_settings(vehicle, req.camera_name)
         if cam is None:
@@ -146,7 +146,7 @@ class CameraMethods(ServiceCore):
             cam = self._camera_settings(vehicle, cam_name)
             if cam is None:
                 raise MethodError(f"Camera with name {cam_name} was not found on vehicle {vehicle}")
-            from asvsim.sensors.camera import camera_pose_n
+            from asvsim.sensors.camera.sensor import camera_pose_n
             from asvsim.sensors.frames import quaternion_from_rotation
 
             p_n, r_nc = camera_pose_n(cam.config_for(0), self.sim.vessel_state(vehicle).eta_n)

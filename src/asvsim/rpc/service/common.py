@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from asvsim import __version__
+from asvsim.dynamics import limits
 from asvsim.dynamics.model import PhysicsMode
 from asvsim.rpc import structs
 from asvsim.rpc.clock import ClockMode
@@ -24,12 +25,12 @@ MIN_CLIENT_VERSION = 3
 GRAVITY = 9.80665
 #: Most pixels one simGetImages call may ask for (all requests together).
 MAX_IMAGE_PIXELS = 4096 * 4096
-#: Largest |coordinate| a pose may have, m.
-MAX_POSITION_M = 1.0e6
-#: Largest wind force (N), current (m/s) and wind speed (m/s) accepted.
+#: Largest |coordinate| a pose may have, m (the physical limits of `asvsim.dynamics.limits`).
+MAX_POSITION_M = limits.MAX_POSITION_M
+#: Largest wind force (N), current (m/s) and wind speed (m/s) accepted (as the dynamics accept them).
 MAX_WIND_FORCE_N = 1.0e7
-MAX_CURRENT_MPS = 20.0
-MAX_WIND_MPS = 100.0
+MAX_CURRENT_MPS = limits.MAX_CURRENT_SPEED_MPS
+MAX_WIND_MPS = limits.MAX_WIND_SPEED_MPS
 #: Most obstacles simAddObstacle may add.
 MAX_OBSTACLES = 1000
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import logging
 import math
 import threading
 import time
@@ -25,6 +26,8 @@ from asvsim.rpc.settings import SensorSettings, SensorType, VehicleSettings, def
 from asvsim.sim import Simulator, VesselSpec, load_scenario
 from asvsim.world.traffic import TrafficObject
 
+log = logging.getLogger("asvsim.rpc")
+
 
 class ServiceCore:
     """The simulator, its lock, clock and render thread, and the helpers every method group uses.
@@ -37,6 +40,8 @@ class ServiceCore:
         self.config = config or ServeConfig()
         self.settings = self.config.settings or default_settings()
         self.lock = threading.RLock()
+        #: Why the simulation stopped for good (a non-finite state, ...); None while it runs.
+        self.failure: str | None = None
         self._rng = np.random.default_rng(self.config.seed)
         self._epoch_ns = time.time_ns()
         self._time_base_ns = 0  # sim time of earlier runs (reset keeps stamps monotonic)
@@ -115,7 +120,7 @@ class ServiceCore:
         ASVSim keeps the last one; its RL environments read a scan right after reset and reshape it
         to (N, 3).
         """
-        from asvsim.sensors.lidar import Lidar
+        from asvsim.sensors.lidar.sensor import Lidar
 
         for vessel in sim.vessel_names:
             for sensor in sim.sensors(vessel).values():
@@ -141,7 +146,7 @@ class ServiceCore:
     def _make_sensor(self, s: SensorSettings) -> Any:
         """The sensor of a parsed settings block (its config comes from the settings, parsed once)."""
         from asvsim.sensors.factory import sensor_from_cfg
-        from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
+        from asvsim.sensors.gnss.config import GeoOrigin, GnssCfg
 
         seed = int(self._rng.integers(0, 2**63 - 1))
         cfg = s.params
@@ -173,8 +178,17 @@ class ServiceCore:
             sim.set_disturbances(None, wind_speed_mps=speed, wind_dir_rad=math.atan2(-w[1], -w[0]))
 
     def _step(self, n: int) -> None:
-        if n > 0:
+        """Advance the simulation `n` steps; a failure is kept and stops the simulation for good."""
+        if self.failure is not None:
+            raise MethodError(self.failure)
+        if n <= 0:
+            return
+        try:
             self.sim.step(n)
+        except Exception as exc:  # noqa: BLE001 - every client must learn that the simulation failed
+            self.failure = f"the simulation failed at t = {self.sim.time_s:.3f} s: {exc}"
+            log.error("asvsim serve: %s", self.failure)
+            raise MethodError(self.failure) from exc
 
     def stamp_ns(self, time_s: float | None = None) -> int:
         """u64 nanoseconds: epoch at start + simulated time (monotonic across resets)."""

@@ -263,14 +263,14 @@ class WorldMethods(ServiceCore):
 
     def simListInstanceSegmentationObjects(self) -> list[str]:  # noqa: N802
         """Names in segmentation-id order (object i has colour row i of the colour map)."""
-        from asvsim.sensors.camera import segmentation_names
+        from asvsim.sensors.camera.sensor import segmentation_names
 
         with self.lock:
             return segmentation_names(self.sim.all_objects())
 
     def simGetInstanceSegmentationColorMap(self) -> list[structs.Vector3r]:  # noqa: N802
         """RGB (0-255) of segmentation ids 0 .. N + 1 (sky, water, then the N objects)."""
-        from asvsim.sensors.camera import segmentation_colormap
+        from asvsim.sensors.camera.sensor import segmentation_colormap
 
         with self.lock:
             n = len(self.sim.all_objects()) + 2

@@ -16,8 +16,8 @@ import numpy as np
 
 from asvsim.sensors.base import SensorBase
 from asvsim.sensors.frames import BodyPose, quaternion_from_rotation
-from asvsim.sensors.imu_cfg import GRAVITY, ImuCfg
-from asvsim.sensors.imu_data import ImuData
+from asvsim.sensors.imu.config import GRAVITY, ImuCfg
+from asvsim.sensors.imu.data import ImuData
 from asvsim.sensors.world_view import body_pose
 
 

@@ -35,10 +35,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
-from asvsim.sensors.lidar_pattern import ray_angles_rad
+from asvsim.sensors.lidar.pattern import ray_angles_rad
 
 if TYPE_CHECKING:
-    from asvsim.sensors.lidar_cfg import LidarCfg
+    from asvsim.sensors.lidar.config import LidarCfg
     from asvsim.world.scene import SceneObject
 
 _EPS_S = 1e-9

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asvsim.sensors.camera_render import View
+from asvsim.sensors.camera.render import View
 from asvsim.world.scene import TriangleMesh
 
 

@@ -19,8 +19,8 @@ from functools import lru_cache
 
 import numpy as np
 
-from asvsim.sensors.camera_cfg import SUPPORTED_IMAGE_TYPES, ImageType
-from asvsim.sensors.camera_render import View
+from asvsim.sensors.camera.config import SUPPORTED_IMAGE_TYPES, ImageType
+from asvsim.sensors.camera.render import View
 from asvsim.sensors.frames import quaternion_from_rotation
 from asvsim.world.scene import SceneObject
 

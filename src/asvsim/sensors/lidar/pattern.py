@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from asvsim.sensors.lidar_cfg import LidarCfg
+from asvsim.sensors.lidar.config import LidarCfg
 
 
 def azimuths_rad(cfg: LidarCfg) -> np.ndarray:

@@ -22,8 +22,8 @@ import pymap3d
 
 from asvsim.sensors.base import SensorBase
 from asvsim.sensors.frames import BodyPose
-from asvsim.sensors.gnss_cfg import GeoOrigin, GnssCfg
-from asvsim.sensors.gnss_data import GnssData, GnssFixType
+from asvsim.sensors.gnss.config import GeoOrigin, GnssCfg
+from asvsim.sensors.gnss.data import GnssData, GnssFixType
 from asvsim.sensors.world_view import body_pose
 
 

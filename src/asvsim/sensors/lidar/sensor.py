@@ -1,7 +1,7 @@
 """Rotating LiDAR: casts one full revolution per update against the scene (Embree).
 
 Model (as ASVSim/AirSim's `UnrealLidarSensor`): rays from the sensor origin along the scan pattern
-of `asvsim.sensors.lidar_pattern`, nearest hit within `range_m`, label = the hit object's name
+of `asvsim.sensors.lidar.pattern`, nearest hit within `range_m`, label = the hit object's name
 (the carrying vessel's own hull is labelled with its own name, it is not excluded), optional
 Gaussian range noise `sigma(d) = min_std (1 + d / range (scale - 1))` along the ray. Differences
 from the original, by design: the revolution is cast at one instant (no motion smear inside a
@@ -18,9 +18,9 @@ import numpy as np
 
 from asvsim.sensors.base import SensorBase
 from asvsim.sensors.frames import BodyPose
-from asvsim.sensors.lidar_cfg import LidarCfg
-from asvsim.sensors.lidar_data import LidarData
-from asvsim.sensors.lidar_pattern import ray_angles_rad, scan_pattern
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.data import LidarData
+from asvsim.sensors.lidar.pattern import ray_angles_rad, scan_pattern
 from asvsim.sensors.raycast import MISS_INDEX, WATER_INDEX, SceneCaster
 from asvsim.sensors.world_view import CasterCache, body_pose
 from asvsim.world.scene import SceneObject, SemanticClass

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from asvsim.sensors.radar_psf import pixel_centres_m
+from asvsim.sensors.radar.psf import pixel_centres_m
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import ndimage
 
-from asvsim.sensors.radar_cfg import C_LIGHT
+from asvsim.sensors.radar.config import C_LIGHT
 
 
 def semi_axes_m(

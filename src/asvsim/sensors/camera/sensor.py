@@ -24,7 +24,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from asvsim.sensors.camera_cfg import (
+from asvsim.sensors.camera.config import (
     CAMERA_ALIASES,
     MAX_IMAGE_SIDE,
     SUPPORTED_IMAGE_TYPES,
@@ -34,7 +34,7 @@ from asvsim.sensors.camera_cfg import (
     default_vessel_cameras,
     resolve_camera_name,
 )
-from asvsim.sensors.camera_data import (
+from asvsim.sensors.camera.data import (
     ASVSIM_COLOR_LEVELS,
     COLORMAP_SIZE,
     SEG_OBJECT_OFFSET,
@@ -46,7 +46,7 @@ from asvsim.sensors.camera_data import (
     segmentation_colormap,
     segmentation_names,
 )
-from asvsim.sensors.camera_render import Lighting, Renderer, RenderOutput, View
+from asvsim.sensors.camera.render import Lighting, Renderer, RenderOutput, View
 from asvsim.sensors.frames import rotation_from_euler
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 

@@ -28,7 +28,7 @@ C_LIGHT = 299_792_458.0
 class ClutterCfg:
     """Sea clutter and receiver noise.
 
-    Model (documented in `asvsim.sensors.radar_clutter`): mean reflectivity sigma0 from the GIT
+    Model (documented in `asvsim.sensors.radar.clutter`): mean reflectivity sigma0 from the GIT
     model (Horst, Dyer & Tuley 1978) driven by wind speed and the look direction relative to the
     wind; K-distributed intensity (gamma texture x exponential speckle, Ward 1981; Ward, Tough &
     Watts 2013) with the shape parameter of Ward et al.'s empirical formula (grazing angle,

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from asvsim.sensors.radar_detect import RadarDetections
+from asvsim.sensors.radar.detect import RadarDetections
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,8 @@ Pipeline per revolution: (1) a LiDAR-like scan (360 deg azimuth, the vertical be
 span, `range_m`) against the scene; hits on the water surface stop a ray and are dropped, hits
 closer than `min_range_m` are dropped (blind zone, own hull); shadowing behind solid objects is
 therefore exact. (2) The points are rasterised on the PPI grid and spread by the PSF
-(`asvsim.sensors.radar_psf`). (3) Sea clutter (K-distributed, GIT mean) and receiver noise are
-drawn per PPI cell (`asvsim.sensors.radar_clutter`); clutter exists only over water in front of
+(`asvsim.sensors.radar.psf`). (3) Sea clutter (K-distributed, GIT mean) and receiver noise are
+drawn per PPI cell (`asvsim.sensors.radar.clutter`); clutter exists only over water in front of
 the first return of each azimuth (shadowed behind it). (4) Display values: reflector cells are 1
 (the paper's ideal reflectors), clutter and noise are log-compressed
 `clip((10 log10(P / N) - threshold_db) / dynamic_range_db, 0, 1)`. (5) The PPI is resampled to
@@ -28,14 +28,14 @@ import numpy as np
 
 from asvsim.sensors.base import SensorBase
 from asvsim.sensors.frames import BodyPose
-from asvsim.sensors.lidar import Lidar
-from asvsim.sensors.lidar_cfg import LidarCfg
-from asvsim.sensors.radar_asvsim import simulate_psf
-from asvsim.sensors.radar_cfg import ClutterCfg, RadarCfg
-from asvsim.sensors.radar_clutter import clutter_to_noise, sample_k_intensity, upwind_ratio, ward_k_shape
-from asvsim.sensors.radar_data import RadarData
-from asvsim.sensors.radar_detect import RadarDetections, detect_blobs
-from asvsim.sensors.radar_psf import polar_lookup, polar_to_cartesian, render_polar
+from asvsim.sensors.lidar.config import LidarCfg
+from asvsim.sensors.lidar.sensor import Lidar
+from asvsim.sensors.radar.asvsim_image import simulate_psf
+from asvsim.sensors.radar.clutter import clutter_to_noise, sample_k_intensity, upwind_ratio, ward_k_shape
+from asvsim.sensors.radar.config import ClutterCfg, RadarCfg
+from asvsim.sensors.radar.data import RadarData
+from asvsim.sensors.radar.detect import RadarDetections, detect_blobs
+from asvsim.sensors.radar.psf import polar_lookup, polar_to_cartesian, render_polar
 from asvsim.sensors.raycast import WATER_INDEX, SceneCaster
 from asvsim.sensors.world_view import CasterCache, body_pose
 from asvsim.world.scene import SceneObject
