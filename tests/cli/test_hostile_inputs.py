@@ -45,6 +45,11 @@ def files(root: Path) -> set[str]:
         ("binary.toml", b"\x00\xff\xfe\x81" * 64, "not a text file"),
         ("seed.toml", OPEN_WATER.format(extra="seed = -1"), "seed: must be an integer in [0, 2**63)"),
         ("dt.toml", OPEN_WATER.format(extra="physics_dt_s = 1e-9"), "physics_dt_s must be in [0.0001, 0.5] s"),
+        ("huge.toml", OPEN_WATER.format(extra="").replace("200.0, 200.0", "1e300, 1e300"), "must lie within +-1e+06 m"),
+        ("far.toml", OPEN_WATER.format(extra="").replace("pose = [0.0, 0.0, 0.0]", "pose = [1e300, 0.0, 0.0]"),
+         "pose: x and y must lie within +-1e+06 m"),
+        ("traffic.toml", OPEN_WATER.format(extra="[traffic]\nspeed_mps = [0.5, 1e300]"),
+         "traffic speed_mps: must be within [0, 40] m/s"),
     ],
 )
 def test_bad_scenario_files_are_named_errors_in_validate_and_run(tmp_path: Path, name, content, message):

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from asvsim.dynamics import MODES, PhysicsMode
-from asvsim.dynamics.limits import check_physics_dt
+from asvsim.dynamics.limits import MAX_POSITION_M, check_physics_dt
 from asvsim.world.environments import (
     build_pcg_world,
     build_world,
@@ -168,6 +168,8 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
             p = v["pose"]
             if not (isinstance(p, list) and len(p) == 3 and all(_num(q) for q in p)):
                 raise ValueError(f"{w}.pose: must be [x_m, y_m, heading_deg], got {p!r}")
+            if any(abs(float(q)) > MAX_POSITION_M for q in p[:2]):
+                raise ValueError(f"{w}.pose: x and y must lie within +-{MAX_POSITION_M:g} m, got {p!r}")
             pose = (float(p[0]), float(p[1]), math.radians(float(p[2])))
         air = number(v, "air_draft_m", w, -1.0) if "air_draft_m" in v else None
         if air is not None and air <= 0:

@@ -45,6 +45,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from asvsim.dynamics.limits import MAX_POSITION_M
 from asvsim.world.pcg import PortParams, generate_port
 from asvsim.world.scene import Bathymetry, Scene, SceneObject, SemanticClass
 
@@ -117,6 +118,8 @@ def shape(table: dict, where: str) -> np.ndarray:
             raise ValueError(f"{where}.ellipse: must be [cx, cy, semi_x > 0, semi_y > 0]")
         a = np.linspace(0, 2 * math.pi, 72, endpoint=False)
         out = np.c_[arr[0] + arr[2] * np.cos(a), arr[1] + arr[3] * np.sin(a)]
+    if np.any(np.abs(out) > MAX_POSITION_M):
+        raise ValueError(f"{where}.{key}: every point must lie within +-{MAX_POSITION_M:g} m of the origin")
     if not Polygon(out).is_valid:
         raise ValueError(f"{where}.{key}: the outline intersects itself")
     return out

@@ -30,6 +30,7 @@ from typing import Literal
 import numpy as np
 from shapely.geometry import LineString, Point, Polygon
 
+from asvsim.dynamics.limits import MAX_VESSEL_SPEED_MPS
 from asvsim.world.scene import Scene, SemanticClass, hull_footprint
 
 Motion = Literal["static", "straight", "waypoints", "model"]
@@ -77,16 +78,20 @@ class TrafficConfig:
     max_tries: int = 200
 
     def __post_init__(self) -> None:
-        for name in ("static", "dynamic", "max_tries"):
+        for name, lo, hi in (("static", 0, 1000), ("dynamic", 0, 1000), ("max_tries", 1, 100_000)):
             v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < (1 if name == "max_tries" else 0):
-                raise ValueError(f"traffic {name}: must be a non-negative integer, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or not lo <= v <= hi:
+                raise ValueError(f"traffic {name}: must be an integer in [{lo}, {hi}], got {v!r}")
         for name in ("speed_mps", "vessel_length_m"):
             v = getattr(self, name)
             if len(v) != 2 or not all(isinstance(x, (int, float)) and math.isfinite(x) for x in v) or v[0] > v[1]:
                 raise ValueError(f"traffic {name}: must be (min, max) finite numbers with min <= max, got {v!r}")
             if v[0] < 0 or (name == "vessel_length_m" and v[0] <= 0):
                 raise ValueError(f"traffic {name}: must be positive, got {v!r}")
+            top = MAX_VESSEL_SPEED_MPS if name == "speed_mps" else 500.0
+            if v[1] > top:
+                unit = "m/s" if name == "speed_mps" else "m"
+                raise ValueError(f"traffic {name}: must be within [0, {top:g}] {unit}, got {v!r}")
             object.__setattr__(self, name, (float(v[0]), float(v[1])))
         for name in ("buoy_radius_m", "buoy_height_m", "vessel_height_m"):
             v = getattr(self, name)

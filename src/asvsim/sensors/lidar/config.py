@@ -28,6 +28,9 @@ from asvsim.sensors.frames import SensorMount
 MAX_CHANNELS = 1024
 #: Most measurements per revolution a LiDAR may have.
 MAX_MEASUREMENTS_PER_CYCLE = 1_000_000
+#: Most rays of one revolution (channels x measurements): 4 Mi rays are ~0.3 s of Embree per scan and
+#: ~200 MB of scan arrays.
+MAX_RAYS_PER_SCAN = 4 * 1024 * 1024
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -82,10 +85,12 @@ class LidarCfg:
         """(field, what is wrong) for every field outside its limits (the one LiDAR validation)."""
         out: list[tuple[str, str]] = []
 
-        def integer(nm: str, hi: int) -> None:
+        def integer(nm: str, hi: int) -> bool:
             v = getattr(self, nm)
             if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= hi:
                 out.append((nm, f"must be an integer in [1, {hi}], got {v!r}"))
+                return False
+            return True
 
         def positive(nm: str, unit: str) -> None:
             v = getattr(self, nm)
@@ -100,8 +105,11 @@ class LidarCfg:
                 out.append((nm, f"must be in [-{limit_deg:g}, {limit_deg:g}] deg, got {got}"))
             return ok
 
-        integer("channels", MAX_CHANNELS)
-        integer("measurements_per_cycle", MAX_MEASUREMENTS_PER_CYCLE)
+        ok_c = integer("channels", MAX_CHANNELS)
+        ok_m = integer("measurements_per_cycle", MAX_MEASUREMENTS_PER_CYCLE)
+        if ok_c and ok_m and self.channels * self.measurements_per_cycle > MAX_RAYS_PER_SCAN:
+            out.append(("measurements_per_cycle", f"channels x measurements_per_cycle must be at most "
+                        f"{MAX_RAYS_PER_SCAN} rays per revolution, got {self.channels * self.measurements_per_cycle}"))
         positive("range_m", " (metres)")
         positive("rotations_per_s", " (revolutions per second)")
         h_ok = angle("horizontal_fov_start_rad", 360.0) & angle("horizontal_fov_end_rad", 360.0)
