@@ -1,8 +1,9 @@
 """`asvsim dataset`: generate a labelled camera / LiDAR dataset from a scenario.
 
     asvsim dataset --scenario S --frames N --out DIR [--seed K] [--workers W] [--ray ADDRESS]
-                   [--camera NAME] [--width W] [--height H] [--fov DEG] [--poses random|path]
-                   [--vessel TYPE] [--traffic N] [--buoys N] [--time-of-day H] [--visibility M]
+                   [--camera NAME] [--width W] [--height H] [--fov DEG] [--poses random|path|run]
+                   [--vessel TYPE] [--traffic N] [--buoys N] [--frame-dt S] [--speed MPS]
+                   [--time-of-day H] [--visibility M]
                    [--box-classes vessel,buoy] [--randomize-light] [--no-lidar] [--no-radar] [--quiet]
 
 Scenario: a bundled name (lake, port, canal, pcg_port), a scenario file, or pcg:SEED[:SEGMENTS].
@@ -51,12 +52,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--poses",
         default="random",
-        choices=("random", "path"),
-        help="random free-water poses or sail the scenario's path (default random)",
+        choices=("random", "path", "run"),
+        help="random free-water poses, sail the scenario's path, or record a simulated run along it "
+        "(default random)",
     )
     p.add_argument("--vessel", default="milliampere", help="ego vessel type (default milliampere)")
-    p.add_argument("--traffic", type=int, default=3, help="traffic vessels per frame (default 3)")
+    p.add_argument("--traffic", type=int, default=3, help="traffic vessels per frame, or of the run (default 3)")
     p.add_argument("--buoys", type=int, default=8, help="buoys added to the world (default 8)")
+    p.add_argument("--frame-dt", type=float, default=1.0,
+                   help="simulated seconds between frames, path and run poses (default 1)")
+    p.add_argument("--speed", type=float, default=2.0, help="ego speed along the path, m/s (default 2)")
     p.add_argument("--time-of-day", type=float, default=11.0, help="local solar time, h (default 11)")
     p.add_argument("--visibility", type=float, default=8000.0, help="fog visibility, m (default 8000)")
     p.add_argument("--box-classes", default="vessel,buoy", help="classes that get boxes (default vessel,buoy)")
@@ -85,6 +90,8 @@ def run(args: argparse.Namespace) -> int:
         vessel=args.vessel,
         traffic=args.traffic,
         buoys=args.buoys,
+        frame_dt_s=args.frame_dt,
+        speed_mps=args.speed,
         time_of_day_h=args.time_of_day,
         visibility_m=args.visibility,
         randomize_light=args.randomize_light,

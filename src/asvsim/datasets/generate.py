@@ -59,6 +59,7 @@ from asvsim.datasets.io import (
     sha256_file,
 )
 from asvsim.datasets.merge import write_coco, write_nav_csv
+from asvsim.datasets.run import RunState, RunTrack, nav_row, physics_steps_per_frame, run_buoy_area
 from asvsim.datasets.scenarios import load_scenario
 from asvsim.datasets.workers import MAX_WORKERS, connect_ray, count_done, run_local, run_ray, todo_chunks
 from asvsim.dynamics import VesselDynamics
@@ -78,7 +79,7 @@ from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 from asvsim.world.traffic import TrafficObject
 
 FORMAT = "asvsim-dataset/1"
-POSE_MODES = ("random", "path")
+POSE_MODES = ("random", "path", "run")
 FRAME_FILES = ("rgb", "depth", "segmentation", "instance", "semantic")
 RADAR_RANGE_M = 400.0
 RADAR_IMAGE_PX = 512
@@ -161,6 +162,8 @@ class DatasetConfig:
             raise ValueError(f"dataset seed must be an integer >= 0, got {self.seed!r}")
         if self.poses not in POSE_MODES:
             raise ValueError(f"dataset poses must be one of {POSE_MODES}, got {self.poses!r}")
+        if self.poses == "run":
+            physics_steps_per_frame(self.frame_dt_s)
         if not 0.0 < self.fov_deg < 180.0:
             raise ValueError(f"dataset fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
         for name, top in FLOAT_LIMITS.items():
@@ -243,8 +246,10 @@ class DatasetWorld:
         sw = load_scenario(cfg.scenario)
         scene = sw.scene
         self.path_n = sw.path_n
-        if cfg.poses == "path" and (self.path_n is None or len(self.path_n) < 2):
-            raise ValueError(f"dataset poses 'path': scenario {cfg.scenario!r} has no path; use poses 'random'")
+        if cfg.poses in ("path", "run") and (self.path_n is None or len(self.path_n) < 2):
+            raise ValueError(
+                f"dataset poses {cfg.poses!r}: scenario {cfg.scenario!r} has no path; use poses 'random'"
+            )
         from asvsim.vessels import get_vessel
 
         vp = get_vessel(cfg.vessel)
@@ -255,6 +260,8 @@ class DatasetWorld:
         water = scene.free_water(0.0)
         rng_b = np.random.default_rng(np.random.SeedSequence([cfg.seed, 1]))
         inner = water.buffer(-3.0)
+        if cfg.poses == "run":
+            inner = run_buoy_area(inner, self.path_n, vp.beam_m)
         capacity = int(_RSA_JAMMING * inner.area / (math.pi * (0.5 * BUOY_SPACING_M) ** 2))
         if cfg.buoys > capacity:
             raise ValueError(
@@ -318,6 +325,11 @@ class DatasetWorld:
         self._lidar = self._make_lidar() if cfg.lidar else None
         self._radar = self._make_radar() if cfg.radar else None
         self._nav = self._make_nav()
+        self.run = (
+            RunTrack(scene, self.path_n, cfg.vessel, cfg.seed, cfg.traffic, cfg.speed_mps, cfg.frame_dt_s)
+            if cfg.poses == "run" and self.path_n is not None
+            else None
+        )
 
     def _make_lidar(self):  # noqa: ANN202
         try:
@@ -359,6 +371,8 @@ class DatasetWorld:
     def ego_pose(self, k: int, rng: np.random.Generator) -> np.ndarray:
         """Ego eta (x, y, psi) of frame k."""
         cfg = self.cfg
+        if self.run is not None:
+            return self.run.state_at(k).eta_n.copy()
         if cfg.poses == "path":
             assert self.path_n is not None  # checked in __init__
             path = np.asarray(self.path_n, float)
@@ -432,8 +446,12 @@ class DatasetWorld:
         cfg = self.cfg
         rng = np.random.default_rng(np.random.SeedSequence([cfg.seed, 2, k]))
         t = k * cfg.frame_dt_s
-        ego = self.ego_pose(k, rng)
-        traffic = self.traffic(ego, rng)
+        run = self.run.state_at(k) if self.run is not None else None
+        if run is not None:
+            ego, traffic = run.eta_n.copy(), self.run_traffic(run)
+        else:
+            ego = self.ego_pose(k, rng)
+            traffic = self.traffic(ego, rng)
         light, tod, vis = self.lighting, cfg.time_of_day_h, cfg.visibility_m
         if cfg.randomize_light:
             tod = float(rng.uniform(6.5, 17.5))
@@ -527,8 +545,27 @@ class DatasetWorld:
             "radar": radar_info,
             "nav": self._nav_row(ego, u, t),
         }
+        if run is not None:
+            self.run_labels(labels, k, t, run)
         files[f"labels/{name}.json"] = (json.dumps(labels, sort_keys=True, indent=1) + "\n").encode()
         return files
+
+    def run_traffic(self, run: RunState) -> list[Traffic | None]:
+        """The run's traffic at a frame, slot j = the simulator's traffic vessel j."""
+        return [Traffic(o.length_m, o.beam_m, o.height_m, o.draft_m, o.eta_n) for o in run.traffic]
+
+    def run_labels(self, labels: dict, k: int, t: float, run: RunState) -> None:
+        """Put the run's sequence fields, simulated ego motion and traffic identities into a frame's labels."""
+        labels["sequence"] = {"run": 0, "index": k, "time_s": t, "contact": run.contact}
+        labels["ego"]["nu_b"] = [float(x) for x in run.nu_b]
+        labels["nav"] = nav_row(self._nav, run.eta_n, t, run)
+        first = self.ego_index + 1
+        labels["traffic"] = [
+            {**asdict(tr), "name": self.objects[first + j].name, "sim_name": o.sim_name,
+             "instance_id": int(self.objects[first + j].instance_id), "seg_id": first + j + SEG_OBJECT_OFFSET,
+             "speed_mps": o.speed_mps, "velocity_n": o.velocity_n}
+            for j, (tr, o) in enumerate(zip(self.run_traffic(run), run.traffic, strict=True))
+        ]  # fmt: skip
 
     def _box3d(self, oi: int, traffic: Sequence[Traffic | None]) -> Box3D | None:
         if oi in self.static_boxes3d:
