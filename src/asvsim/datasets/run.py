@@ -85,9 +85,12 @@ class RunTraffic:
 
 @dataclass(frozen=True, eq=False)
 class RunState:
-    """The run at one frame: time (s), ego pose eta_n (x, y, psi), body velocity nu_b (u, v, r),
-    world velocity velocity_n (m/s), body acceleration a_b of the body origin (m/s^2, no gravity),
-    the contact flag of the last frame interval, and the traffic."""
+    """The run at one frame.
+
+    Time (s), ego pose eta_n (x, y, psi), body velocity nu_b (u, v, r), world velocity velocity_n
+    (m/s), body acceleration a_b of the body origin (m/s^2, no gravity), the contact flag of the last
+    frame interval, and the traffic.
+    """
 
     time_s: float
     eta_n: np.ndarray
@@ -261,8 +264,10 @@ class RunTrack:
 
 
 def nav_row(nav: tuple | None, eta_n: np.ndarray, t: float, state: RunState) -> dict | None:
-    """Ground-truth GNSS fix and noise-free IMU output of the ego from the run's simulated motion
-    (`nav` = the dataset world's (ned_to_geodetic, origin, Imu class), None without the sensors)."""
+    """Ground-truth GNSS fix and noise-free IMU output of the ego from the run's simulated motion.
+
+    `nav` is the dataset world's (ned_to_geodetic, origin, Imu class), None without the sensors.
+    """
     if nav is None:
         return None
     from asvsim.sensors.frames import BodyPose
@@ -288,8 +293,11 @@ BUOY_PATH_CLEARANCE_M = 3.0
 
 
 def run_buoy_area(area, path_n: np.ndarray | None, ego_beam_m: float):  # noqa: ANN001, ANN201 - shapely geometry
-    """Where a run's buoys may go: `area` without the band of half-width 0.5 beam + clearance
-    around the path (the ego follows the path; a buoy on it would stop the run)."""
+    """Where a run's buoys may go: `area` without a band around the path.
+
+    The band's half-width is 0.5 ego beam + `BUOY_PATH_CLEARANCE_M` (the ego follows the path; a
+    buoy on it would stop the run).
+    """
     if path_n is None or len(path_n) < 2:
         return area
     from shapely.geometry import LineString
