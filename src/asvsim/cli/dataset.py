@@ -59,8 +59,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--vessel", default="milliampere", help="ego vessel type (default milliampere)")
     p.add_argument("--traffic", type=int, default=3, help="traffic vessels per frame, or of the run (default 3)")
     p.add_argument("--buoys", type=int, default=8, help="buoys added to the world (default 8)")
-    p.add_argument("--frame-dt", type=float, default=1.0,
-                   help="simulated seconds between frames, path and run poses (default 1)")
+    p.add_argument(
+        "--frame-dt", type=float, default=1.0, help="simulated seconds between frames, path and run poses (default 1)"
+    )
     p.add_argument("--speed", type=float, default=2.0, help="ego speed along the path, m/s (default 2)")
     p.add_argument("--time-of-day", type=float, default=11.0, help="local solar time, h (default 11)")
     p.add_argument("--visibility", type=float, default=8000.0, help="fog visibility, m (default 8000)")

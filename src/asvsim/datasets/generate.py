@@ -59,7 +59,7 @@ from asvsim.datasets.io import (
     sha256_file,
 )
 from asvsim.datasets.merge import write_coco, write_nav_csv
-from asvsim.datasets.run import RunState, RunTrack, nav_row, physics_steps_per_frame, run_buoy_area
+from asvsim.datasets.run import RunTrack, physics_steps_per_frame, run_buoy_area, run_labels
 from asvsim.datasets.scenarios import load_scenario
 from asvsim.datasets.workers import MAX_WORKERS, connect_ray, count_done, run_local, run_ray, todo_chunks
 from asvsim.dynamics import VesselDynamics
@@ -247,9 +247,7 @@ class DatasetWorld:
         scene = sw.scene
         self.path_n = sw.path_n
         if cfg.poses in ("path", "run") and (self.path_n is None or len(self.path_n) < 2):
-            raise ValueError(
-                f"dataset poses {cfg.poses!r}: scenario {cfg.scenario!r} has no path; use poses 'random'"
-            )
+            raise ValueError(f"dataset poses {cfg.poses!r}: scenario {cfg.scenario!r} has no path; use poses 'random'")
         from asvsim.vessels import get_vessel
 
         vp = get_vessel(cfg.vessel)
@@ -448,7 +446,8 @@ class DatasetWorld:
         t = k * cfg.frame_dt_s
         run = self.run.state_at(k) if self.run is not None else None
         if run is not None:
-            ego, traffic = run.eta_n.copy(), self.run_traffic(run)
+            ego = run.eta_n.copy()
+            traffic = [Traffic(o.length_m, o.beam_m, o.height_m, o.draft_m, o.eta_n) for o in run.traffic]
         else:
             ego = self.ego_pose(k, rng)
             traffic = self.traffic(ego, rng)
@@ -546,26 +545,9 @@ class DatasetWorld:
             "nav": self._nav_row(ego, u, t),
         }
         if run is not None:
-            self.run_labels(labels, k, t, run)
+            run_labels(labels, k, t, run, self.objects, self.ego_index + 1, self._nav)
         files[f"labels/{name}.json"] = (json.dumps(labels, sort_keys=True, indent=1) + "\n").encode()
         return files
-
-    def run_traffic(self, run: RunState) -> list[Traffic | None]:
-        """The run's traffic at a frame, slot j = the simulator's traffic vessel j."""
-        return [Traffic(o.length_m, o.beam_m, o.height_m, o.draft_m, o.eta_n) for o in run.traffic]
-
-    def run_labels(self, labels: dict, k: int, t: float, run: RunState) -> None:
-        """Put the run's sequence fields, simulated ego motion and traffic identities into a frame's labels."""
-        labels["sequence"] = {"run": 0, "index": k, "time_s": t, "contact": run.contact}
-        labels["ego"]["nu_b"] = [float(x) for x in run.nu_b]
-        labels["nav"] = nav_row(self._nav, run.eta_n, t, run)
-        first = self.ego_index + 1
-        labels["traffic"] = [
-            {**asdict(tr), "name": self.objects[first + j].name, "sim_name": o.sim_name,
-             "instance_id": int(self.objects[first + j].instance_id), "seg_id": first + j + SEG_OBJECT_OFFSET,
-             "speed_mps": o.speed_mps, "velocity_n": o.velocity_n}
-            for j, (tr, o) in enumerate(zip(self.run_traffic(run), run.traffic, strict=True))
-        ]  # fmt: skip
 
     def _box3d(self, oi: int, traffic: Sequence[Traffic | None]) -> Box3D | None:
         if oi in self.static_boxes3d:

@@ -29,13 +29,15 @@ frame 0) and steps on, which repeats the run bit for bit.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from asvsim.dynamics import VesselDynamics
+from asvsim.sensors.camera import SEG_OBJECT_OFFSET
 from asvsim.sim import SimSnapshot, Simulator, VesselSpec
-from asvsim.world.scene import Scene
+from asvsim.world.scene import Scene, SceneObject
 from asvsim.world.traffic import TrafficConfig
 
 #: Physics step of the run, s.
@@ -261,6 +263,36 @@ class RunTrack:
             for o in self.sim.traffic
         )  # fmt: skip
         return RunState(t, st.eta_n.copy(), st.nu_b.copy(), st.velocity_n.copy(), a_b, self._contact, traffic)
+
+
+def run_labels(
+    labels: dict,
+    k: int,
+    t: float,
+    state: RunState,
+    objects: Sequence[SceneObject],
+    first_traffic: int,
+    nav: tuple | None,
+) -> None:
+    """Put the run's sequence fields, simulated ego motion and traffic identities into frame k's labels.
+
+    Args:
+        labels: the frame's labels dict (its "ego", "nav" and "traffic" entries are replaced).
+        k, t: frame index and time, s.
+        state: the run at that frame.
+        objects: the dataset's objects (segmentation id of objects[i] = i + SEG_OBJECT_OFFSET).
+        first_traffic: index in `objects` of traffic slot 0 (slot j = the simulator's traffic vessel j).
+        nav: the dataset world's GNSS/IMU tools (see `nav_row`).
+    """
+    labels["sequence"] = {"run": 0, "index": k, "time_s": t, "contact": state.contact}
+    labels["ego"]["nu_b"] = [float(x) for x in state.nu_b]
+    labels["nav"] = nav_row(nav, state.eta_n, t, state)
+    labels["traffic"] = [
+        {"length_m": o.length_m, "beam_m": o.beam_m, "height_m": o.height_m, "draft_m": o.draft_m,
+         "eta_n": list(o.eta_n), "name": obj.name, "sim_name": o.sim_name, "instance_id": int(obj.instance_id),
+         "seg_id": first_traffic + j + SEG_OBJECT_OFFSET, "speed_mps": o.speed_mps, "velocity_n": o.velocity_n}
+        for j, (o, obj) in enumerate(zip(state.traffic, objects[first_traffic:], strict=True))
+    ]  # fmt: skip
 
 
 def nav_row(nav: tuple | None, eta_n: np.ndarray, t: float, state: RunState) -> dict | None:
