@@ -7,6 +7,8 @@ the sensors are available, a LiDAR scan with labels and a radar image.
 Determinism: everything frame k shows is a pure function of (seed, k) (its random draws come from
 `numpy.random.default_rng(SeedSequence([seed, 2, k]))`, buoys from `[seed, 1]`), so the frames can be
 made in any order, by any number of processes or Ray workers, and the dataset's bytes are the same.
+With poses "run" frame k is the state of one deterministic simulated run at t = k * frame_dt_s
+(`asvsim.datasets.run`), so the same holds.
 
 Layout of DIR (frame k is named `{k:06d}`):
 
@@ -115,13 +117,15 @@ class DatasetConfig:
         camera: camera name or alias of the ego's five cameras (front_center = "0", ...) [--camera].
         width, height: image size, pixels [--width, --height].
         fov_deg: horizontal field of view, degrees, in (0, 180) [--fov].
-        poses: "random" (a random free-water pose per frame) or "path" (sail the scenario's path at
-            `speed_mps`, one frame every `frame_dt_s`) [--poses].
+        poses: "random" (a random free-water pose per frame), "path" (sail the scenario's path at
+            `speed_mps`, one frame every `frame_dt_s`) or "run" (one simulated run along the path,
+            frame k at t = k * frame_dt_s; `asvsim.datasets.run`) [--poses].
         vessel: ego vessel type (the vessel registry's name) [--vessel].
-        traffic: traffic vessels placed in the camera's view per frame, >= 0 [--traffic].
+        traffic: traffic vessels placed in the camera's view per frame (poses "run": of the run), >= 0
+            [--traffic].
         buoys: buoys added to the world, >= 0 [--buoys].
-        frame_dt_s: simulated seconds between frames, > 0.
-        speed_mps: ego speed along the path, m/s, > 0.
+        frame_dt_s: simulated seconds between frames, > 0 (poses "run": a multiple of 0.01 s) [--frame-dt].
+        speed_mps: ego speed along the path, m/s, > 0 [--speed].
         time_of_day_h: local solar time, hours in [0, 24) [--time-of-day].
         visibility_m: fog visibility, metres, > 0 [--visibility].
         lidar: also write LiDAR scans (when `asvsim.sensors.lidar` is available) [--no-lidar].
