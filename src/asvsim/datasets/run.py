@@ -2,13 +2,16 @@
 
 The ego is a real vessel of `asvsim.sim.Simulator` in the dataset's world (the scenario's scene with
 the dataset's buoys), with the dataset's traffic spawned by the simulator along the scenario's path
-(`TrafficConfig(static=0, dynamic=cfg.traffic, heading="along", motion="waypoints")`, so the same
-vessels move consistently from frame to frame). The ego starts at the path's first point, heading
+(`TrafficConfig(static=0, dynamic=cfg.traffic, heading="along", motion="waypoints", corridor_m=0)`:
+on the path, back and forth, so the same vessels move consistently from frame to frame; they are
+kinematic and pass through each other). The ego starts at the path's first point (in its lane), heading
 along its first leg at surge speed `speed_mps` (its thrusters still at rest), and follows the path
 closed loop:
 
-- guidance: line of sight on the active leg, psi_d = alpha - atan(e / Delta) (alpha the leg's
-  direction, e the cross-track error (m, positive to starboard of the leg), Delta the lookahead,
+- guidance: line of sight on the active leg, psi_d = alpha - atan((e - d) / Delta) (alpha the
+  leg's direction, e the cross-track error (m, positive to starboard of the leg), d the lane offset
+  (`lane_offset`: with traffic, which sails on the path itself, the ego keeps to a lane to
+  starboard, clear of the traffic's hulls and of the banks; 0 without traffic), Delta the lookahead,
   `LOOKAHEAD_LENGTHS` ego lengths, at least `MIN_LOOKAHEAD_M`); the next leg becomes active within
   Delta of the leg's end; at the path's end the path is sailed backwards, and so on;
 - yaw rate setpoint omega_d = clip(K_PSI * wrap(psi_d - psi), +-MAX_YAW_RATE), speed setpoint
@@ -47,6 +50,9 @@ CONTROL_STEPS = 10
 #: Line-of-sight lookahead in ego lengths, and its minimum, m.
 LOOKAHEAD_LENGTHS = 3.0
 MIN_LOOKAHEAD_M = 10.0
+#: Clearance between the ego's lane and the traffic on the centre line, and to the banks, m.
+LANE_MARGIN_M = 1.5
+BANK_MARGIN_M = 1.0
 #: Heading gain, 1/s, and the largest commanded yaw rate, rad/s.
 K_PSI = 0.6
 MAX_YAW_RATE = 0.25
@@ -108,15 +114,19 @@ def _wrap(a: float) -> float:
 
 
 class LosGuidance:
-    """Line-of-sight heading along a polyline sailed back and forth (see the module docstring)."""
+    """Line-of-sight heading along a polyline sailed back and forth (see the module docstring).
 
-    def __init__(self, path_n: np.ndarray, lookahead_m: float) -> None:
+    The lane followed lies `lane_offset_m` to starboard of the polyline (in the direction sailed).
+    """
+
+    def __init__(self, path_n: np.ndarray, lookahead_m: float, lane_offset_m: float = 0.0) -> None:
         p = np.asarray(path_n, float).reshape(-1, 2)
         keep = np.r_[True, np.hypot(*np.diff(p, axis=0).T) > 1e-6]
         self.path = p[keep]
         if len(self.path) < 2:
             raise ValueError("dataset scenario: the path of poses 'run' needs two distinct points")
         self.lookahead_m = float(lookahead_m)
+        self.lane_offset_m = float(lane_offset_m)
         self.leg = 1  # active leg runs from path[leg - 1] to path[leg] (in the current direction)
         self.forward = True
 
@@ -149,7 +159,25 @@ class LosGuidance:
                 break
         alpha = math.atan2(d[1], d[0])
         cross = (-(p_n[0] - a[0]) * math.sin(alpha)) + (p_n[1] - a[1]) * math.cos(alpha)
-        return _wrap(alpha - math.atan2(cross, self.lookahead_m))
+        return _wrap(alpha - math.atan2(cross - self.lane_offset_m, self.lookahead_m))
+
+
+def lane_offset(scene: Scene, path_n: np.ndarray, ego_beam_m: float, traffic: TrafficConfig | None) -> float:
+    """How far to starboard of the path the ego sails, m (0 without traffic).
+
+    The traffic sails on the path itself; the ego's lane clears the widest traffic hull (beam =
+    length / 3) by `LANE_MARGIN_M`, but stays `BANK_MARGIN_M` off the banks where the water
+    along the path (sampled every 2 m) is narrower.
+    """
+    if traffic is None:
+        return 0.0
+    from shapely.geometry import LineString
+
+    wanted = 0.5 * ego_beam_m + 0.5 * traffic.vessel_length_m[1] / 3.0 + LANE_MARGIN_M
+    line = LineString(np.asarray(path_n, float))
+    edge = scene.free_water(0.0).boundary
+    room = min(edge.distance(line.interpolate(s)) for s in np.append(np.arange(0.0, line.length, 2.0), line.length))
+    return float(max(0.0, min(wanted, room - 0.5 * ego_beam_m - BANK_MARGIN_M)))
 
 
 class RunTrack:
@@ -189,11 +217,17 @@ class RunTrack:
             ) from None
         self.name = vessel
         self.speed_mps = float(speed_mps)
-        self.guidance = LosGuidance(path_n, max(MIN_LOOKAHEAD_M, LOOKAHEAD_LENGTHS * float(vp.length_m)))
+        tcfg = (
+            TrafficConfig(static=0, dynamic=traffic, heading="along", motion="waypoints", corridor_m=0.0)
+            if traffic
+            else None
+        )
+        offset = lane_offset(scene, path_n, float(vp.beam_m), tcfg)
+        self.guidance = LosGuidance(path_n, max(MIN_LOOKAHEAD_M, LOOKAHEAD_LENGTHS * float(vp.length_m)), offset)
         p = self.guidance.path
-        start = (float(p[0, 0]), float(p[0, 1]), math.atan2(p[1, 1] - p[0, 1], p[1, 0] - p[0, 0]))
+        alpha = math.atan2(p[1, 1] - p[0, 1], p[1, 0] - p[0, 0])
+        start = (float(p[0, 0] - offset * math.sin(alpha)), float(p[0, 1] + offset * math.cos(alpha)), alpha)
         sim_seed = int(np.random.SeedSequence([seed, 4]).generate_state(1)[0])
-        tcfg = TrafficConfig(static=0, dynamic=traffic, heading="along", motion="waypoints") if traffic else None
         try:
             self.sim = Simulator(
                 scene, [VesselSpec(vessel, vessel, start)], physics_dt=PHYSICS_DT_S, seed=sim_seed,
