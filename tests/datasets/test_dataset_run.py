@@ -58,6 +58,7 @@ def test_ego_moves_continuously_and_frames_carry_the_sequence(reference: Path):
     for k, lab in enumerate(labs):
         assert lab["sequence"]["run"] == 0 and lab["sequence"]["index"] == k
         assert lab["sequence"]["time_s"] == pytest.approx(k * DT) == lab["time_s"]
+        assert lab["sequence"]["contact"] is False  # the ego's lane is clear of the traffic and the banks
     eta = np.array([lab["ego"]["eta_n"] for lab in labs])
     step = np.hypot(*np.diff(eta[:, :2], axis=0).T)
     # under way from the start: each frame about speed * dt further on
