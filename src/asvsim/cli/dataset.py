@@ -14,6 +14,9 @@ every file). Killed and started again with the same arguments, it resumes; the s
 same bytes whatever --workers / --ray. --ray ADDRESS runs the frames as Ray tasks on that cluster
 (its nodes need asvsim and the EGL runtime installed; they return the files and this process writes
 them, so no shared file system is needed); --ray local starts a Ray instance on this machine.
+--poses run records the frames along one simulated run (the ego a simulated vessel following the
+scenario's path, the simulator's traffic; frame k at k * --frame-dt s), for temporal models: the
+labels get a "sequence" entry and the traffic keeps its ids from frame to frame.
 """
 
 from __future__ import annotations
