@@ -451,7 +451,9 @@ class DatasetWorld:
         run = self.run.state_at(k) if self.run is not None else None
         if run is not None:
             ego = run.eta_n.copy()
-            traffic = [Traffic(o.length_m, o.beam_m, o.height_m, o.draft_m, o.eta_n) for o in run.traffic]
+            traffic: list[Traffic | None] = [
+                Traffic(o.length_m, o.beam_m, o.height_m, o.draft_m, o.eta_n) for o in run.traffic
+            ]
         else:
             ego = self.ego_pose(k, rng)
             traffic = self.traffic(ego, rng)
