@@ -263,7 +263,7 @@ class DatasetWorld:
         rng_b = np.random.default_rng(np.random.SeedSequence([cfg.seed, 1]))
         inner = water.buffer(-3.0)
         if cfg.poses == "run":
-            inner = run_buoy_area(inner, self.path_n, vp.beam_m)
+            inner = run_buoy_area(inner, self.path_n, vp.beam_m, cfg.traffic)
         capacity = int(_RSA_JAMMING * inner.area / (math.pi * (0.5 * BUOY_SPACING_M) ** 2))
         if cfg.buoys > capacity:
             raise ValueError(

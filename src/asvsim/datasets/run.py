@@ -162,6 +162,18 @@ class LosGuidance:
         return _wrap(alpha - math.atan2(cross - self.lane_offset_m, self.lookahead_m))
 
 
+def _run_traffic_cfg(traffic: int) -> TrafficConfig | None:
+    """The simulator's traffic of a run with `traffic` vessels (None for none)."""
+    if not traffic:
+        return None
+    return TrafficConfig(static=0, dynamic=traffic, heading="along", motion="waypoints", corridor_m=0.0)
+
+
+def _wanted_lane_offset(ego_beam_m: float, traffic: TrafficConfig) -> float:
+    """Lane offset (m) that clears the widest traffic hull (beam = length / 3) by LANE_MARGIN_M."""
+    return 0.5 * ego_beam_m + 0.5 * traffic.vessel_length_m[1] / 3.0 + LANE_MARGIN_M
+
+
 def lane_offset(scene: Scene, path_n: np.ndarray, ego_beam_m: float, traffic: TrafficConfig | None) -> float:
     """How far to starboard of the path the ego sails, m (0 without traffic).
 
@@ -173,7 +185,7 @@ def lane_offset(scene: Scene, path_n: np.ndarray, ego_beam_m: float, traffic: Tr
         return 0.0
     from shapely.geometry import LineString
 
-    wanted = 0.5 * ego_beam_m + 0.5 * traffic.vessel_length_m[1] / 3.0 + LANE_MARGIN_M
+    wanted = _wanted_lane_offset(ego_beam_m, traffic)
     line = LineString(np.asarray(path_n, float))
     edge = scene.free_water(0.0).boundary
     room = min(edge.distance(line.interpolate(s)) for s in np.append(np.arange(0.0, line.length, 2.0), line.length))
@@ -217,11 +229,7 @@ class RunTrack:
             ) from None
         self.name = vessel
         self.speed_mps = float(speed_mps)
-        tcfg = (
-            TrafficConfig(static=0, dynamic=traffic, heading="along", motion="waypoints", corridor_m=0.0)
-            if traffic
-            else None
-        )
+        tcfg = _run_traffic_cfg(traffic)
         offset = lane_offset(scene, path_n, float(vp.beam_m), tcfg)
         self.guidance = LosGuidance(path_n, max(MIN_LOOKAHEAD_M, LOOKAHEAD_LENGTHS * float(vp.length_m)), offset)
         p = self.guidance.path
@@ -358,14 +366,18 @@ def nav_row(nav: tuple | None, eta_n: np.ndarray, t: float, state: RunState) -> 
 BUOY_PATH_CLEARANCE_M = 3.0
 
 
-def run_buoy_area(area, path_n: np.ndarray | None, ego_beam_m: float):  # noqa: ANN001, ANN201 - shapely geometry
-    """Where a run's buoys may go: `area` without a band around the path.
+def run_buoy_area(area, path_n: np.ndarray | None, ego_beam_m: float, traffic: int):  # noqa: ANN001, ANN201
+    """Where a run's buoys may go (shapely geometries): `area` without a band around the path.
 
-    The band's half-width is 0.5 ego beam + `BUOY_PATH_CLEARANCE_M` (the ego follows the path; a
-    buoy on it would stop the run).
+    The band holds the traffic (on the path) and the ego's lane on either side (the path is sailed
+    both ways): half-width = the largest lane offset + 0.5 ego beam + `BUOY_PATH_CLEARANCE_M`; a
+    buoy in it would stop the run.
     """
     if path_n is None or len(path_n) < 2:
         return area
     from shapely.geometry import LineString
 
-    return area.difference(LineString(np.asarray(path_n, float)).buffer(0.5 * ego_beam_m + BUOY_PATH_CLEARANCE_M))
+    tcfg = _run_traffic_cfg(traffic)
+    lane = 0.0 if tcfg is None else _wanted_lane_offset(ego_beam_m, tcfg)
+    half = lane + 0.5 * ego_beam_m + BUOY_PATH_CLEARANCE_M
+    return area.difference(LineString(np.asarray(path_n, float)).buffer(half))
