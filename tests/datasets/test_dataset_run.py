@@ -136,6 +136,16 @@ def test_killed_runs_resume_to_identical_bytes_and_sharding_invariant(reference:
     assert tree(out) == tree(reference)
 
 
+@pytest.mark.slow
+def test_ray_gives_the_same_bytes(reference: Path, tmp_path: Path):
+    pytest.importorskip("ray")
+    out = tmp_path / "ray"
+    env = {**os.environ, "RAY_AUTH_MODE": "disabled"}
+    subprocess.run(cli(out, "--ray", "local"), check=True, timeout=300, env=env, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)  # fmt: skip
+    assert tree(out) == tree(reference)
+
+
 @pytest.mark.parametrize(
     ("kwargs", "field"),
     [
