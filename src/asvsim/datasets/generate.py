@@ -7,6 +7,8 @@ the sensors are available, a LiDAR scan with labels and a radar image.
 Determinism: everything frame k shows is a pure function of (seed, k) (its random draws come from
 `numpy.random.default_rng(SeedSequence([seed, 2, k]))`, buoys from `[seed, 1]`), so the frames can be
 made in any order, by any number of processes or Ray workers, and the dataset's bytes are the same.
+With poses "run" frame k is the state of one deterministic simulated run at t = k * frame_dt_s
+(`asvsim.datasets.run`), so the same holds.
 
 Layout of DIR (frame k is named `{k:06d}`):
 
@@ -59,6 +61,7 @@ from asvsim.datasets.io import (
     sha256_file,
 )
 from asvsim.datasets.merge import write_coco, write_nav_csv
+from asvsim.datasets.run import RunTrack, physics_steps_per_frame, run_buoy_area, run_labels
 from asvsim.datasets.scenarios import load_scenario
 from asvsim.datasets.workers import MAX_WORKERS, connect_ray, count_done, run_local, run_ray, todo_chunks
 from asvsim.dynamics import VesselDynamics
@@ -78,7 +81,7 @@ from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh
 from asvsim.world.traffic import TrafficObject
 
 FORMAT = "asvsim-dataset/1"
-POSE_MODES = ("random", "path")
+POSE_MODES = ("random", "path", "run")
 FRAME_FILES = ("rgb", "depth", "segmentation", "instance", "semantic")
 RADAR_RANGE_M = 400.0
 RADAR_IMAGE_PX = 512
@@ -114,13 +117,15 @@ class DatasetConfig:
         camera: camera name or alias of the ego's five cameras (front_center = "0", ...) [--camera].
         width, height: image size, pixels [--width, --height].
         fov_deg: horizontal field of view, degrees, in (0, 180) [--fov].
-        poses: "random" (a random free-water pose per frame) or "path" (sail the scenario's path at
-            `speed_mps`, one frame every `frame_dt_s`) [--poses].
+        poses: "random" (a random free-water pose per frame), "path" (sail the scenario's path at
+            `speed_mps`, one frame every `frame_dt_s`) or "run" (one simulated run along the path,
+            frame k at t = k * frame_dt_s; `asvsim.datasets.run`) [--poses].
         vessel: ego vessel type (the vessel registry's name) [--vessel].
-        traffic: traffic vessels placed in the camera's view per frame, >= 0 [--traffic].
+        traffic: traffic vessels placed in the camera's view per frame (poses "run": of the run), >= 0
+            [--traffic].
         buoys: buoys added to the world, >= 0 [--buoys].
-        frame_dt_s: simulated seconds between frames, > 0.
-        speed_mps: ego speed along the path, m/s, > 0.
+        frame_dt_s: simulated seconds between frames, > 0 (poses "run": a multiple of 0.01 s) [--frame-dt].
+        speed_mps: ego speed along the path, m/s, > 0 [--speed].
         time_of_day_h: local solar time, hours in [0, 24) [--time-of-day].
         visibility_m: fog visibility, metres, > 0 [--visibility].
         lidar: also write LiDAR scans (when `asvsim.sensors.lidar.sensor` is available) [--no-lidar].
@@ -161,6 +166,8 @@ class DatasetConfig:
             raise ValueError(f"dataset seed must be an integer >= 0, got {self.seed!r}")
         if self.poses not in POSE_MODES:
             raise ValueError(f"dataset poses must be one of {POSE_MODES}, got {self.poses!r}")
+        if self.poses == "run":
+            physics_steps_per_frame(self.frame_dt_s)
         if not 0.0 < self.fov_deg < 180.0:
             raise ValueError(f"dataset fov_deg must be in (0, 180) degrees, got {self.fov_deg!r}")
         for name, top in FLOAT_LIMITS.items():
@@ -243,8 +250,8 @@ class DatasetWorld:
         sw = load_scenario(cfg.scenario)
         scene = sw.scene
         self.path_n = sw.path_n
-        if cfg.poses == "path" and (self.path_n is None or len(self.path_n) < 2):
-            raise ValueError(f"dataset poses 'path': scenario {cfg.scenario!r} has no path; use poses 'random'")
+        if cfg.poses in ("path", "run") and (self.path_n is None or len(self.path_n) < 2):
+            raise ValueError(f"dataset poses {cfg.poses!r}: scenario {cfg.scenario!r} has no path; use poses 'random'")
         from asvsim.vessels import get_vessel
 
         vp = get_vessel(cfg.vessel)
@@ -255,6 +262,8 @@ class DatasetWorld:
         water = scene.free_water(0.0)
         rng_b = np.random.default_rng(np.random.SeedSequence([cfg.seed, 1]))
         inner = water.buffer(-3.0)
+        if cfg.poses == "run":
+            inner = run_buoy_area(inner, self.path_n, vp.beam_m, cfg.traffic)
         capacity = int(_RSA_JAMMING * inner.area / (math.pi * (0.5 * BUOY_SPACING_M) ** 2))
         if cfg.buoys > capacity:
             raise ValueError(
@@ -318,6 +327,11 @@ class DatasetWorld:
         self._lidar = self._make_lidar() if cfg.lidar else None
         self._radar = self._make_radar() if cfg.radar else None
         self._nav = self._make_nav()
+        self.run = (
+            RunTrack(scene, self.path_n, cfg.vessel, cfg.seed, cfg.traffic, cfg.speed_mps, cfg.frame_dt_s)
+            if cfg.poses == "run" and self.path_n is not None
+            else None
+        )
 
     def _make_lidar(self):  # noqa: ANN202
         try:
@@ -359,6 +373,8 @@ class DatasetWorld:
     def ego_pose(self, k: int, rng: np.random.Generator) -> np.ndarray:
         """Ego eta (x, y, psi) of frame k."""
         cfg = self.cfg
+        if self.run is not None:
+            return self.run.state_at(k).eta_n.copy()
         if cfg.poses == "path":
             assert self.path_n is not None  # checked in __init__
             path = np.asarray(self.path_n, float)
@@ -435,8 +451,15 @@ class DatasetWorld:
         cfg = self.cfg
         rng = np.random.default_rng(np.random.SeedSequence([cfg.seed, 2, k]))
         t = k * cfg.frame_dt_s
-        ego = self.ego_pose(k, rng)
-        traffic = self.traffic(ego, rng)
+        run = self.run.state_at(k) if self.run is not None else None
+        if run is not None:
+            ego = run.eta_n.copy()
+            traffic: list[Traffic | None] = [
+                Traffic(o.length_m, o.beam_m, o.height_m, o.draft_m, o.eta_n) for o in run.traffic
+            ]
+        else:
+            ego = self.ego_pose(k, rng)
+            traffic = self.traffic(ego, rng)
         light, tod, vis = self.lighting, cfg.time_of_day_h, cfg.visibility_m
         if cfg.randomize_light:
             tod = float(rng.uniform(6.5, 17.5))
@@ -530,6 +553,8 @@ class DatasetWorld:
             "radar": radar_info,
             "nav": self._nav_row(ego, u, t),
         }
+        if run is not None:
+            run_labels(labels, k, t, run, self.objects, self.ego_index + 1, self._nav)
         files[f"labels/{name}.json"] = (json.dumps(labels, sort_keys=True, indent=1) + "\n").encode()
         return files
 
