@@ -38,7 +38,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from asvsim.dynamics import VesselDynamics
-from asvsim.sensors.camera import SEG_OBJECT_OFFSET
+from asvsim.sensors.camera.sensor import SEG_OBJECT_OFFSET
 from asvsim.sim import SimSnapshot, Simulator, VesselSpec
 from asvsim.world.scene import Scene, SceneObject
 from asvsim.world.traffic import TrafficConfig
