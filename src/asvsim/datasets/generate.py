@@ -507,8 +507,8 @@ class DatasetWorld:
                 "class_id": int(obj.semantic),
                 "bbox_xyxy": [b.x1, b.y1, b.x2, b.y2],
                 "area_px": b.area_px,
-                "distance_m": _finite(b.distance_m),
-                "mask_distance_m": _finite(b.mask_distance_m),
+                "distance_m": _none_if_not_finite(b.distance_m),
+                "mask_distance_m": _none_if_not_finite(b.mask_distance_m),
                 "rle": {"size": [int(s) for s in rle["size"]], "counts": rle["counts"].decode()},
             }
             b3 = self._box3d(oi, traffic)
@@ -647,7 +647,8 @@ class DatasetWorld:
         }
 
 
-def _finite(x: float) -> float | None:
+def _none_if_not_finite(x: float) -> float | None:
+    """`x` as a float, or None (JSON null) when it is not finite."""
     return float(x) if math.isfinite(x) else None
 
 

@@ -23,7 +23,7 @@ ActionKind = Literal["paper", "bow", "reverse", "bow_reverse"]
 ACTION_KINDS: tuple[str, ...] = ("paper", "bow", "reverse", "bow_reverse")
 
 
-def _finite(name: str, v: object, lo: float = -math.inf, hi: float = math.inf, lo_open: bool = False) -> None:
+def _check_finite(name: str, v: object, lo: float = -math.inf, hi: float = math.inf, lo_open: bool = False) -> None:
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         raise ValueError(f"{name}: must be a finite number, got {v!r}")
     if v < lo or v > hi or (lo_open and v == lo):
@@ -34,8 +34,8 @@ def _finite(name: str, v: object, lo: float = -math.inf, hi: float = math.inf, l
 def _pair(name: str, v: object, lo: float = -math.inf, hi: float = math.inf) -> tuple[float, float]:
     if not isinstance(v, (tuple, list)) or len(v) != 2:
         raise ValueError(f"{name}: must be a (min, max) pair, got {v!r}")
-    _finite(f"{name}[0]", v[0], lo, hi)
-    _finite(f"{name}[1]", v[1], lo, hi)
+    _check_finite(f"{name}[0]", v[0], lo, hi)
+    _check_finite(f"{name}[1]", v[1], lo, hi)
     if v[0] > v[1]:
         raise ValueError(f"{name}: min {v[0]} > max {v[1]}")
     return float(v[0]), float(v[1])
@@ -89,7 +89,7 @@ class LidarSpec:
             raise ValueError(f"lidar.sensor.measurements_per_cycle: must be >= 2, got {c.measurements_per_cycle}")
         lo, hi = self.vertical_fov_deg
         _pair("lidar.vertical_fov_deg", (lo, hi), -89.0, -0.01)
-        _finite("lidar.mount_z_m", self.mount_z_m, -50.0, 0.0)
+        _check_finite("lidar.mount_z_m", self.mount_z_m, -50.0, 0.0)
         if self.sectors > c.measurements_per_cycle - 1:
             raise ValueError(
                 f"lidar.sectors: must be <= measurements_per_cycle - 1 ({c.measurements_per_cycle - 1}), "
@@ -249,11 +249,11 @@ class PortNavConfig:
             raise ValueError(f"mode: must be 'paper' or 'asvsim', got {self.mode!r}")
         if not isinstance(self.vessel, str) or not self.vessel:
             raise ValueError(f"vessel: must be a registry name, got {self.vessel!r}")
-        _finite("thrust_max", self.thrust_max, 0.0, 1.0, lo_open=True)
+        _check_finite("thrust_max", self.thrust_max, 0.0, 1.0, lo_open=True)
         object.__setattr__(self, "angle_range", _pair("angle_range", self.angle_range, 0.0, 1.0))
-        _finite("bow_max", self.bow_max, 0.0, 1.0, lo_open=True)
-        _finite("control_hz", self.control_hz, 0.0, 100.0, lo_open=True)
-        _finite("physics_dt_s", self.physics_dt_s, 0.0, 0.5, lo_open=True)
+        _check_finite("bow_max", self.bow_max, 0.0, 1.0, lo_open=True)
+        _check_finite("control_hz", self.control_hz, 0.0, 100.0, lo_open=True)
+        _check_finite("physics_dt_s", self.physics_dt_s, 0.0, 0.5, lo_open=True)
         n = self.control_dt_s / self.physics_dt_s
         if abs(n - round(n)) > 1e-9 or round(n) < 1:
             raise ValueError(
@@ -261,9 +261,9 @@ class PortNavConfig:
                 f"got {self.physics_dt_s}"
             )
         _int("max_steps", self.max_steps, 1)
-        _finite("waypoint_radius_m", self.waypoint_radius_m, 0.0, lo_open=True)
+        _check_finite("waypoint_radius_m", self.waypoint_radius_m, 0.0, lo_open=True)
         for name in ("progress_weight", "time_penalty", "goal_reward", "collision_penalty"):
-            _finite(name, getattr(self, name))
+            _check_finite(name, getattr(self, name))
         for name, cls in (("lidar", LidarSpec), ("world", WorldSpec), ("randomization", RandomizationSpec)):
             if not isinstance(getattr(self, name), cls):
                 raise ValueError(f"{name}: must be a {cls.__name__}, got {type(getattr(self, name)).__name__}")

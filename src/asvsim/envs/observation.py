@@ -37,6 +37,8 @@ import math
 
 import numpy as np
 
+from asvsim.dynamics.kinematics import wrap_angle
+
 #: observation entries before the previous action.
 N_KINEMATIC = 16
 
@@ -58,11 +60,6 @@ def obs_names(action_size: int, sectors: int = 36) -> tuple[str, ...]:
         + tuple(f"prev_action_{k}" for k in range(action_size))
         + tuple(f"lidar_{j}" for j in range(sectors))
     )
-
-
-def wrap_angle(a: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (-pi, pi]."""
-    return math.pi - np.mod(math.pi - np.asarray(a, dtype=float), 2.0 * math.pi)
 
 
 def waypoint_triplet(

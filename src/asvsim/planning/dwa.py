@@ -45,6 +45,7 @@ from typing import Literal
 
 import numpy as np
 
+from asvsim.dynamics.kinematics import wrap_angle
 from asvsim.planning.obstacle_map import ObstacleMap
 
 __all__ = [
@@ -59,13 +60,6 @@ __all__ = [
     "plan",
     "wrap_angle",
 ]
-
-
-def wrap_angle(angle_rad: np.ndarray | float) -> np.ndarray:
-    """Wrap angles (rad) to (-pi, pi]."""
-    a = np.asarray(angle_rad, dtype=np.float64)
-    w = np.mod(a + np.pi, 2.0 * np.pi) - np.pi
-    return np.where(w == -np.pi, np.pi, w)
 
 
 @dataclass(frozen=True, kw_only=True)

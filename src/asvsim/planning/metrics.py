@@ -23,6 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from asvsim.dynamics.kinematics import wrap_angle
+
 __all__ = [
     "PathErrors",
     "segment_errors",
@@ -30,11 +32,6 @@ __all__ = [
     "waypoint_errors",
     "summarize",
 ]
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    w = np.mod(a + np.pi, 2.0 * np.pi) - np.pi
-    return np.where(w == -np.pi, np.pi, w)
 
 
 @dataclass(frozen=True)
@@ -86,7 +83,7 @@ def segment_errors(p_n: np.ndarray, psi_rad: np.ndarray, start_n: np.ndarray, en
     dx, dy = p[:, 0] - a[:, 0], p[:, 1] - a[:, 1]
     along = dx * c + dy * s
     cross = -dx * s + dy * c
-    heading = _wrap(np.asarray(psi_rad, dtype=np.float64).reshape(-1) - alpha)
+    heading = np.asarray(wrap_angle(np.asarray(psi_rad, dtype=np.float64).reshape(-1) - alpha))
     return PathErrors(along, along - length, cross, heading, alpha)
 
 
@@ -109,10 +106,10 @@ def circle_errors(
     dist = np.hypot(rel[:, 0], rel[:, 1])
     theta = np.arctan2(rel[:, 1], rel[:, 0])
     sign = 1.0 if clockwise else -1.0
-    alpha = _wrap(theta + sign * 0.5 * np.pi)
+    alpha = np.asarray(wrap_angle(theta + sign * 0.5 * np.pi))
     cross = sign * (radius_m - dist)
     arc = np.mod(sign * theta, 2.0 * np.pi) * radius_m
-    heading = _wrap(np.asarray(psi_rad, dtype=np.float64).reshape(-1) - alpha)
+    heading = np.asarray(wrap_angle(np.asarray(psi_rad, dtype=np.float64).reshape(-1) - alpha))
     return PathErrors(arc, np.full_like(arc, np.nan), cross, heading, alpha)
 
 

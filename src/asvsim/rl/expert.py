@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from asvsim.envs.config import PortNavConfig, _finite, _int
+from asvsim.envs.config import PortNavConfig, _check_finite, _int
 from asvsim.envs.observation import sector_index
 
 #: settings of the teacher in the bow action kinds: the best of 21 random settings on training
@@ -72,16 +72,16 @@ class GapFollower:
 
     def __post_init__(self) -> None:
         for name in ("safe_range_m", "gain", "fov_deg", "block_cost"):
-            _finite(f"expert {name}", getattr(self, name), 0.0, lo_open=True)
+            _check_finite(f"expert {name}", getattr(self, name), 0.0, lo_open=True)
         for name in ("stop_range_m", "slow_range_m"):  # 0: never
-            _finite(f"expert {name}", getattr(self, name), 0.0)
-        _finite("expert bow_gain", self.bow_gain)
+            _check_finite(f"expert {name}", getattr(self, name), 0.0)
+        _check_finite("expert bow_gain", self.bow_gain)
         _int("expert neighbours", self.neighbours, 0)
         if self.neighbours >= self.config.lidar.sectors // 2:
             raise ValueError(f"expert neighbours: must be < sectors / 2, got {self.neighbours!r}")
         for name in ("thrust", "slow_thrust"):  # fractions of the thrust bound
-            _finite(f"expert {name}", getattr(self, name), 0.0, 1.0)
-        _finite("expert reverse_thrust", self.reverse_thrust, -1.0, 0.0)
+            _check_finite(f"expert {name}", getattr(self, name), 0.0, 1.0)
+        _check_finite("expert reverse_thrust", self.reverse_thrust, -1.0, 0.0)
 
     @classmethod
     def for_task(cls, config: PortNavConfig) -> GapFollower:
