@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from asvsim.datasets.bench import run_benchmark
+from asvsim.cli.bench.camera import run_benchmark
 
 if __name__ == "__main__":
     print(json.dumps(run_benchmark()))

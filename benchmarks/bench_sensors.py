@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 
-from asvsim.sensors.bench import run_benchmark
+from asvsim.cli.bench.sensors import run_benchmark
 
 if __name__ == "__main__":
     print(json.dumps(run_benchmark(), indent=1))

@@ -27,8 +27,15 @@ import sys
 from pathlib import Path
 
 SNIPPETS = {
-    "vector_env_64_steps_per_s": "from asvsim.envs.bench import _vector_env_rate as f; r = f(64, S)",
-    "single_env_steps_per_s": "from asvsim.envs.bench import _single_env_rate as f; r = f(S)",
+    # The benchmark modules moved to asvsim.cli.bench; older trees have them beside the packages.
+    "vector_env_64_steps_per_s": (
+        "try:\n    from asvsim.cli.bench.env import _vector_env_rate as f\nexcept ImportError:\n"
+        "    from asvsim.envs.bench import _vector_env_rate as f\nr = f(64, S)"
+    ),
+    "single_env_steps_per_s": (
+        "try:\n    from asvsim.cli.bench.env import _single_env_rate as f\nexcept ImportError:\n"
+        "    from asvsim.envs.bench import _single_env_rate as f\nr = f(S)"
+    ),
     # Fixed work (the same 2,000 steps from the same start, as `asvsim bench world`): a time-bounded
     # loop would let the faster code sail further, into the quay, where contacts make steps slower.
     "sim_steps_per_s_step2000": (
@@ -51,7 +58,8 @@ SNIPPETS = {
         "    assert sim.collision_info(n0).collision_count > 1000"
     ),
     "dynamics_batch_1": (
-        "from asvsim.cli.bench_dynamics import _rate\nfrom asvsim.dynamics import VesselDynamics\n"
+        "try:\n    from asvsim.cli.bench.dynamics import _rate\nexcept ImportError:\n"
+        "    from asvsim.cli.bench_dynamics import _rate\nfrom asvsim.dynamics import VesselDynamics\n"
         "from asvsim.vessels import get_vessel\n"
         "r = _rate(VesselDynamics(get_vessel('milliampere')), 1, 1, min_time_s=S)"
     ),

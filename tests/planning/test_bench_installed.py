@@ -17,7 +17,7 @@ import asvsim
 SCRIPT = """
 import json, sys
 import asvsim
-from asvsim.planning.bench import run_benchmark
+from asvsim.cli.bench.dwa import run_benchmark
 print(json.dumps({"file": asvsim.__file__, "result": run_benchmark(n_states=1, repeats=1)}))
 """
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from asvsim.rpc.bench import run_benchmark
+from asvsim.cli.bench.rpc import run_benchmark
 
 
 def test_rpc_benchmark_reports_its_figures():

@@ -12,7 +12,7 @@
 - :mod:`~asvsim.planning.experiment` / :mod:`~asvsim.planning.outputs`: the closed-loop channel run in
   the Simulator with the radar obstacle map, and its figures and JSON summary
   (``asvsim run channel-dwa``, ``asvsim run channel-mppi``).
-- :mod:`~asvsim.planning.bench`: ``asvsim bench dwa``.
+- :mod:`~asvsim.cli.bench.dwa`: ``asvsim bench dwa``.
 
 Only the light modules are imported here; the experiment, MPPI and controller load on first use.
 """

@@ -1,7 +1,9 @@
-"""`asvsim bench NAME`: performance measurements (never asserted in tests).
+"""`asvsim bench NAME`: performance measurements (never asserted in tests), all in this package.
 
-Each benchmark is a function returning a JSON-serialisable dict; packages register theirs in
-`BENCHMARKS` (name -> "module:function", imported lazily).
+Each benchmark is a module here (`dynamics`, `dwa`, `world`, `camera`, `sensors`, `rpc`, `env`,
+`video`) whose `run_benchmark()` returns a JSON-serialisable dict; `BENCHMARKS` maps the names to
+them (imported lazily). The scripts in the repository's `benchmarks/` folder call the same
+functions, and `benchmarks/RESULTS.md` holds the figures.
 """
 
 from __future__ import annotations
@@ -11,13 +13,14 @@ import importlib
 import json
 
 BENCHMARKS: dict[str, str] = {
-    "dynamics": "asvsim.cli.bench_dynamics:run_benchmark",
-    "dwa": "asvsim.planning.bench:run_benchmark",
-    "world": "asvsim.sim.bench:run_benchmark",
-    "camera": "asvsim.datasets.bench:run_benchmark",
-    "sensors": "asvsim.sensors.bench:run_benchmark",
-    "rpc": "asvsim.rpc.bench:run_benchmark",
-    "env": "asvsim.envs.bench:run_benchmark",
+    "dynamics": "asvsim.cli.bench.dynamics:run_benchmark",
+    "dwa": "asvsim.cli.bench.dwa:run_benchmark",
+    "world": "asvsim.cli.bench.world:run_benchmark",
+    "camera": "asvsim.cli.bench.camera:run_benchmark",
+    "sensors": "asvsim.cli.bench.sensors:run_benchmark",
+    "rpc": "asvsim.cli.bench.rpc:run_benchmark",
+    "env": "asvsim.cli.bench.env:run_benchmark",
+    "video": "asvsim.cli.bench.video:run_benchmark",
 }
 
 
