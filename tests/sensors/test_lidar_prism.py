@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from asvsim.sensors.lidar.prism import PrismLidar
 
@@ -106,3 +107,49 @@ def test_scan_objects_agrees_with_embree_in_a_pcg_port_with_traffic():
         np.testing.assert_allclose(got[both], ref[both], rtol=1e-5, atol=5e-3)
         hits += int(both.sum())
     assert hits > 1000
+
+
+def test_prism_backend_of_any_lidar_matches_embree_in_a_simulator():
+    """`LidarCfg(backend="prism")` on a Simulator vessel: the same returns as the Embree LiDAR."""
+    from dataclasses import replace
+
+    from asvsim.envs.config import paper_lidar
+    from asvsim.sensors.lidar import Lidar
+    from asvsim.sim import Simulator
+
+    cfg = paper_lidar()
+    sim = Simulator.from_scenario("pcg_port", seed=0)
+    ego = sim.vessel_names[0]
+    embree = Lidar(replace(cfg, name="embree"))
+    prism = Lidar(replace(cfg, name="prism", backend="prism"))
+    sim.attach_sensor(ego, embree)
+    sim.attach_sensor(ego, prism)
+    sim.set_controls(ego, 0.6, 0.55)
+    for _ in range(3):
+        sim.step(150)
+        a, b = embree.data, prism.data
+        assert a is not None and b is not None and a.time_s == b.time_s
+        hit_a, hit_b = np.isfinite(a.ranges_m), np.isfinite(b.ranges_m)
+        assert hit_a.sum() > 100
+        assert np.array_equal(hit_a, hit_b)
+        np.testing.assert_allclose(b.ranges_m[hit_b], a.ranges_m[hit_a], atol=1e-3)
+        np.testing.assert_allclose(b.points_n[hit_b], a.points_n[hit_a], atol=1e-3)
+        assert np.array_equal(a.instance_id, b.instance_id) and np.array_equal(a.semantic, b.semantic)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        ({"horizontal_fov_start_rad": -1.0}, "full-circle scan"),
+        ({"water_returns": True}, "no water returns"),
+        ({"vertical_fov_upper_rad": 0.2}, "downward channels"),
+        ({"backend": "raytrace"}, "must be one of embree, prism"),
+    ],
+)
+def test_prism_backend_refuses_what_it_cannot_scan(changes, message):
+    from dataclasses import replace
+
+    from asvsim.envs.config import paper_lidar
+
+    with pytest.raises(ValueError, match=message):
+        replace(paper_lidar(), **({"backend": "prism"} | changes))

@@ -13,6 +13,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from asvsim.sensors.config_check import (
     COMMON_KEYS,
     POSE_KEYS,
@@ -28,6 +30,8 @@ from asvsim.sensors.frames import SensorMount
 MAX_CHANNELS = 1024
 #: Most measurements per revolution a LiDAR may have.
 MAX_MEASUREMENTS_PER_CYCLE = 1_000_000
+#: The LiDAR backends: Embree ray casting on meshes, or the exact 2.5-D prism backend.
+LIDAR_BACKENDS = ("embree", "prism")
 #: Most rays of one revolution (channels x measurements): 4 Mi rays are ~0.3 s of Embree per scan and
 #: ~200 MB of scan arrays.
 MAX_RAYS_PER_SCAN = 4 * 1024 * 1024
@@ -59,6 +63,10 @@ class LidarCfg:
         noise_distance_scale: factor on the standard deviation at full range (NoiseDistanceScale):
             sigma(d) = min_noise_std_m * (1 + d / range_m * (noise_distance_scale - 1)).
         water_returns: the water surface reflects (off in the original: UE's water has no collision).
+        backend: "embree" (ray casting on the scene's meshes: any world) or "prism" (the exact 2.5-D
+            backend `asvsim.sensors.lidar.prism` for extruded worlds: a full-circle scan of downward
+            channels ordered from the top, no water returns; the carrying vessel's own hull is not
+            seen).
     """
 
     name: str = "lidar"
@@ -76,6 +84,7 @@ class LidarCfg:
     min_noise_std_m: float = 0.0
     noise_distance_scale: float = 1.0
     water_returns: bool = False
+    backend: str = "embree"
 
     def __post_init__(self) -> None:
         """Validate every field; raises `FieldProblems` (a ValueError) naming the fields and the limits."""
@@ -151,6 +160,30 @@ class LidarCfg:
                 out.append((nm, f"must be true or false, got {getattr(self, nm)!r}"))
         if not isinstance(self.mount, SensorMount):
             out.append(("mount", f"must be a SensorMount, got {type(self.mount).__name__}"))
+        if self.backend not in LIDAR_BACKENDS:
+            out.append(("backend", f"must be one of {', '.join(LIDAR_BACKENDS)}, got {self.backend!r}"))
+        elif self.backend == "prism" and not out:
+            out += self._prism_problems()
+        return out
+
+    def _prism_problems(self) -> list[tuple[str, str]]:
+        """What keeps the prism backend from scanning this configuration."""
+        from asvsim.sensors.lidar.pattern import ray_angles_rad
+
+        out: list[tuple[str, str]] = []
+        start, end = self.horizontal_fov_start_rad, self.horizontal_fov_end_rad
+        if not (math.isclose(start, -math.pi) and math.isclose(end, math.pi)):
+            out.append(("backend", "'prism' needs a full-circle scan (horizontal FOV -180..180 deg)"))
+        if self.water_returns:
+            out.append(("backend", "'prism' has no water returns (water_returns must be false)"))
+        _az, el = ray_angles_rad(self)
+        ch = el[: self.channels]
+        if np.any(ch >= 0) or not np.all(np.diff(ch) <= 0):
+            out.append(("backend", "'prism' needs downward channels (elevations < 0) ordered from the top one down"))
+        if self.measurements_per_cycle < 3:
+            out.append(("backend", "'prism' needs at least 3 measurements per cycle"))
+        if not np.allclose(self.mount.R_bs, np.eye(3)):
+            out.append(("backend", "'prism' needs a mount without rotation (the scan stays level)"))
         return out
 
     @property
@@ -206,6 +239,7 @@ class LidarCfg:
                 generate_noise=r.boolean("GenerateNoise", d.generate_noise),
                 min_noise_std_m=r.number("MinNoiseStandardDeviation", d.min_noise_std_m),
                 noise_distance_scale=r.number("NoiseDistanceScale", d.noise_distance_scale),
+                backend=r.string("Backend", d.backend),
             )
 
         return build_with_keys(build, where, AIRSIM_KEY_OF_FIELD)
@@ -224,6 +258,7 @@ AIRSIM_KEY_OF_FIELD = {
     "generate_noise": "GenerateNoise",
     "min_noise_std_m": "MinNoiseStandardDeviation",
     "noise_distance_scale": "NoiseDistanceScale",
+    "backend": "Backend",  # an asvsim key: "embree" (default) or "prism"
 }
 #: AirSim keys of a LiDAR block that asvsim reads.
 AIRSIM_KEYS = frozenset(AIRSIM_KEY_OF_FIELD.values()) | POSE_KEYS

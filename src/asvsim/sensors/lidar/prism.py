@@ -126,12 +126,40 @@ class PrismLidar:
         objects (`SceneObject` footprints with holes; an object with holes is entered through its
         hole rings and left through its outline, one without through its outline).
         """
+        objs, found = self._object_crossings(eta_n, objects)
+        if found is None:
+            return np.full(self.measurements, np.inf)
+        t_in, t_far, z_top, z_bot = found
+        return self.planar_min_ranges(t_in, t_far, z_top, z_bot, float(z0))[0]
+
+    def scan_rays(
+        self, eta_n: np.ndarray, objects: Sequence[SceneObject], z0: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Planar range and hit object of every ray, scan order (azimuth-major, channel-minor).
+
+        Returns:
+            (ranges (measurements * channels,) m, inf = no return; object (same,) int: the index
+            into `objects` of the object hit, -1 none).
+        """
+        objs, found = self._object_crossings(eta_n, objects)
+        size = self.measurements * self.channels
+        if found is None:
+            return np.full(size, np.inf), np.full(size, -1, np.int64)
+        t_in, t_far, z_top, z_bot = found
+        ranges, slot = self.planar_ranges_labelled(t_in, t_far, z_top, z_bot, float(z0))
+        index = np.array([i for i, o in enumerate(objects) if len(o.footprint_n) >= 3], np.int64)
+        return ranges[0], np.where(slot[0] >= 0, index[np.maximum(slot[0], 0)], -1)
+
+    def _object_crossings(
+        self, eta_n: np.ndarray, objects: Sequence[SceneObject]
+    ) -> tuple[list[SceneObject], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None]:
+        """Entry / exit distances (1, K, unique) and depth ranges (1, K) of the objects with footprints."""
         origin = np.asarray(eta_n, float)[None, :2]
         psi = np.asarray(eta_n, float)[2:3]
         objs = [o for o in objects if len(o.footprint_n) >= 3]
         n = len(objs)
         if n == 0:
-            return np.full(self.measurements, np.inf)
+            return objs, None
         p_in, q_in, s_in, p_out, q_out, s_out = [], [], [], [], [], []
         for k, o in enumerate(objs):
             rings = [np.asarray(h, float) for h in o.holes_n] if o.holes_n else [np.asarray(o.footprint_n, float)]
@@ -154,7 +182,7 @@ class PrismLidar:
             t_far = np.where(holed[None, :, None], t_exit, t_far)
         z_top = np.array([[o.z_top for o in objs]], float)
         z_bot = np.array([[o.z_bottom for o in objs]], float)
-        return self.planar_min_ranges(t_in, t_far, z_top, z_bot, float(z0))[0]
+        return objs, (t_in, t_far, z_top, z_bot)
 
     def crossings(
         self,
@@ -250,6 +278,43 @@ class PrismLidar:
         r = r.reshape(n, u, self.channels)
         r = np.concatenate([r, r[:, :1]], axis=1)  # +180 deg repeats -180 deg
         return r.reshape(n, -1)
+
+    def planar_ranges_labelled(
+        self,
+        t_in: np.ndarray,
+        t_out: np.ndarray,
+        z_top: np.ndarray,
+        z_bottom: np.ndarray,
+        z0: float,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """`planar_ranges` and, per ray, the object slot that returned it ((N, measurements * channels), -1 none)."""
+        n, n_slots, u = t_in.shape
+        tin = np.ascontiguousarray(np.swapaxes(t_in, 1, 2)).reshape(-1)
+        idx = np.flatnonzero(np.isfinite(tin))
+        r = np.full((n * u, self.channels), np.inf)
+        slot = np.full((n * u, self.channels), -1, np.int64)
+        if len(idx):
+            e = idx // (u * n_slots)
+            ray = idx // n_slots
+            kk = idx % n_slots
+            tout = np.swapaxes(t_out, 1, 2).reshape(-1)[idx]
+            k = self.slope[None, :]
+            ta = (z_top[e, kk][:, None] - z0) / k
+            tb = (z_bottom[e, kk][:, None] - z0) / k
+            hit = np.maximum(tin[idx][:, None], ta)
+            ok = (hit <= np.minimum(tout[:, None], tb)) & (hit <= self.max_planar[None, :])
+            val = np.where(ok, hit, np.inf)
+            starts = np.flatnonzero(np.r_[True, ray[1:] != ray[:-1]])
+            best = np.minimum.reduceat(val, starts, axis=0)  # (G, C)
+            r[ray[starts]] = best
+            group = np.repeat(np.arange(len(starts)), np.diff(np.r_[starts, len(val)]))
+            ent, ch = np.nonzero((val == best[group]) & np.isfinite(val))
+            slot[ray[starts][group[ent]], ch] = kk[ent]
+        r = r.reshape(n, u, self.channels)
+        slot = slot.reshape(n, u, self.channels)
+        r = np.concatenate([r, r[:, :1]], axis=1)  # +180 deg repeats -180 deg
+        slot = np.concatenate([slot, slot[:, :1]], axis=1)
+        return r.reshape(n, -1), slot.reshape(n, -1)
 
     def planar_min_ranges(
         self,

@@ -61,9 +61,17 @@ class Lidar(SensorBase[LidarData]):
         _, self._dirs_s = scan_pattern(self.cfg)
         self._azimuth, self._elevation = ray_angles_rad(self.cfg)
         self._data: LidarData | None = None
+        self._prism: Any = None  # the prism backend, made on the first prism scan
 
     def update(self, sim: Any, vessel_name: str, t: float) -> None:
-        """Scan from vessel `vessel_name` of simulator `sim` at time t (s); own hull included."""
+        """Scan from vessel `vessel_name` of simulator `sim` at time t (s).
+
+        The Embree backend sees the vessel's own hull too; the prism backend leaves it out.
+        """
+        if self.cfg.backend == "prism":
+            objects = [o for o in sim.all_objects() if o.name != vessel_name]
+            self.measure_prism(body_pose(sim, vessel_name), objects, time_s=t)
+            return
         self.measure(self.casters.for_sim(sim), body_pose(sim, vessel_name), sim.all_objects(), time_s=t)
 
     def rays_n(self, pose: BodyPose) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -98,6 +106,49 @@ class Lidar(SensorBase[LidarData]):
             origins.reshape(-1, 3), dirs.reshape(-1, 3), cfg.range_m, water=cfg.water_returns, normals=normals
         )
         dist = hits.distance.reshape(n, r)
+        normals_n = None if hits.normal_n is None else hits.normal_n.reshape(n, r, 3)
+        obj = hits.object_index.reshape(n, r)
+        return self._finish(dist, obj, origins, dirs, p_ns, r_ns, objects, time_s, normals_n)
+
+    def measure_prism(self, pose: BodyPose, objects: Sequence[SceneObject], *, time_s: float = 0.0) -> LidarData:
+        """One revolution with the 2.5-D prism backend (`cfg.backend == "prism"`), stored as `data`.
+
+        `objects` are the extruded objects the rays may hit (leave the carrying vessel out); the
+        result has the same fields as the Embree scan (no normals).
+        """
+        from asvsim.sensors.lidar.prism import PrismLidar
+
+        cfg = self.cfg
+        if self._prism is None:
+            self._prism = PrismLidar.from_cfg(cfg)
+        origins, dirs, p_ns, r_ns = self.rays_n(pose)
+        n, r = dirs.shape[:2]
+        cos_el = np.cos(self._elevation)
+        dist = np.empty((n, r))
+        obj = np.empty((n, r), np.int64)
+        psi = np.arctan2(r_ns[:, 1, 0], r_ns[:, 0, 0])  # heading of the level sensor
+        for i in range(n):
+            eta = np.array([p_ns[i, 0], p_ns[i, 1], psi[i]])
+            planar, hit_obj = self._prism.scan_rays(eta, objects, float(p_ns[i, 2]))
+            dist[i] = planar / cos_el
+            obj[i] = hit_obj
+        obj = np.where(np.isfinite(dist), obj, MISS_INDEX)
+        return self._finish(dist, obj, origins, dirs, p_ns, r_ns, objects, time_s, None)
+
+    def _finish(
+        self,
+        dist: np.ndarray,
+        obj: np.ndarray,
+        origins: np.ndarray,
+        dirs: np.ndarray,
+        p_ns: np.ndarray,
+        r_ns: np.ndarray,
+        objects: Sequence[SceneObject],
+        time_s: float,
+        normals_n: np.ndarray | None,
+    ) -> LidarData:
+        """Noise, points, labels and the `LidarData` of ranges `dist` (N, R) hitting objects `obj`."""
+        cfg = self.cfg
         if cfg.generate_noise and cfg.min_noise_std_m > 0:
             hit = np.isfinite(dist)
             sigma = cfg.min_noise_std_m * (
@@ -109,7 +160,6 @@ class Lidar(SensorBase[LidarData]):
         hit = np.isfinite(dist)
         pts_n = np.where(hit[..., None], origins + dirs * np.where(hit, dist, 0.0)[..., None], np.inf)
         pts_s = np.where(hit[..., None], self._dirs_s[None] * np.where(hit, dist, 0.0)[..., None], np.inf)
-        obj = hits.object_index.reshape(n, r)
         names, ids, sem = object_tables(objects)
         if obj.size and obj.max(initial=-1) >= len(names):
             raise ValueError(f"objects: a mesh refers to object {int(obj.max())} but only {len(names)} are given")
@@ -135,6 +185,6 @@ class Lidar(SensorBase[LidarData]):
             p_bs_b=np.asarray(cfg.mount.p_bs_b, float),
             q_bs=cfg.mount.q_bs,
             object_names=names,
-            normals_n=None if hits.normal_n is None else hits.normal_n.reshape(n, r, 3),
+            normals_n=normals_n,
         )
         return self._data
