@@ -24,7 +24,7 @@ from pathlib import Path
 import msgpack
 
 from asvsim.rpc import protocol
-from asvsim.rpc.client import RpcClient
+from asvsim.rpc.transport import RpcTransport
 
 
 def _peak_rss_mb(pid: int) -> float:
@@ -59,7 +59,7 @@ def main() -> dict:
         m = re.search(r" on (\S+):(\d+) ", line)
         assert m
         addr = (m.group(1), int(m.group(2)))
-        with RpcClient(*addr, timeout=30) as c:
+        with RpcTransport(*addr, timeout=30) as c:
             c.call("ping")
         before = _peak_rss_mb(proc.pid)
         threads = [threading.Thread(target=_send, args=(addr, _nested(k))) for k in range(3)]
@@ -72,7 +72,7 @@ def main() -> dict:
         stop = threading.Event()
 
         def pinger() -> None:
-            with RpcClient(*addr, timeout=30) as c:
+            with RpcTransport(*addr, timeout=30) as c:
                 while not stop.is_set():
                     t0 = time.perf_counter()
                     c.call("ping")
@@ -82,7 +82,7 @@ def main() -> dict:
         t = threading.Thread(target=pinger)
         t.start()
         t0 = time.perf_counter()
-        with RpcClient(*addr, timeout=60) as c:
+        with RpcTransport(*addr, timeout=60) as c:
             try:
                 c.call("simListSceneObjects", "(.*){13}X")
             except protocol.RpcError:
@@ -94,7 +94,7 @@ def main() -> dict:
         time.sleep(0.5)
         t0 = time.perf_counter()
         try:
-            with RpcClient(*addr, timeout=10) as c:
+            with RpcTransport(*addr, timeout=10) as c:
                 served = c.call("ping") is True
         except OSError:  # the transport's errors are ConnectionErrors: refused or reset
             served = False

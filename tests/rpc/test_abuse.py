@@ -19,9 +19,9 @@ import pytest
 
 import asvsim.client as airsim
 from asvsim.rpc import protocol
-from asvsim.rpc.client import RpcClient
 from asvsim.rpc.names import PatternError, match_names
 from asvsim.rpc.server import RpcServer
+from asvsim.rpc.transport import RpcTransport
 
 
 def _ping_server(**kwargs) -> RpcServer:
@@ -92,7 +92,7 @@ def test_a_crowd_of_idle_connections_never_locks_a_new_client_out():
     crowd = [socket.create_connection(srv.address) for _ in range(64)]
     try:
         assert _wait_for(lambda: srv.connection_count == 64, 3.0)
-        newcomers = [RpcClient(*srv.address, timeout=5) for _ in range(5)]
+        newcomers = [RpcTransport(*srv.address, timeout=5) for _ in range(5)]
         for k, c in enumerate(newcomers):  # five new clients in turn, each served at once, kept open
             assert c.call("echo", k) == k
         assert srv.connection_count == 64
@@ -110,14 +110,14 @@ def test_a_crowd_of_idle_connections_never_locks_a_new_client_out():
 def test_a_running_request_is_never_evicted():
     srv = _ping_server(max_connections=2, idle_timeout_s=0)
     try:
-        busy = RpcClient(*srv.address, timeout=10)
+        busy = RpcTransport(*srv.address, timeout=10)
         result: list[object] = []
         t = threading.Thread(target=lambda: result.append(busy.call("sleep", 1.0)))
         t.start()
         time.sleep(0.2)
         with socket.create_connection(srv.address):  # takes the second slot
             time.sleep(0.1)
-            with RpcClient(*srv.address, timeout=5) as c:  # evicts the idle raw socket, not `busy`
+            with RpcTransport(*srv.address, timeout=5) as c:  # evicts the idle raw socket, not `busy`
                 assert c.call("ping") is True
         t.join(5)
         assert result == [True]
@@ -127,7 +127,7 @@ def test_a_running_request_is_never_evicted():
 
 
 def test_our_client_reconnects_after_an_idle_timeout(small_server):
-    c = RpcClient(*small_server.address, timeout=5)
+    c = RpcTransport(*small_server.address, timeout=5)
     assert c.call("echo", 1) == 1
     assert _wait_for(lambda: small_server.connection_count == 0, 3.0)  # the server dropped it
     assert c.call("echo", 2) == 2  # the next call opens a new connection; nothing is lost
@@ -148,7 +148,7 @@ def test_dropped_connections_mid_request_leave_the_server_serving(small_server):
     for cut in (1, 7, len(payload) // 2, len(payload) - 1):
         with socket.create_connection(small_server.address) as sock:
             sock.sendall(payload[:cut])
-    with RpcClient(*small_server.address, timeout=5) as c:
+    with RpcTransport(*small_server.address, timeout=5) as c:
         assert c.call("echo", [1, 2]) == [1, 2]
     assert _wait_for(lambda: small_server.connection_count == 0, 3.0)
 
@@ -158,7 +158,7 @@ def test_fifty_concurrent_clients_are_all_answered_correctly():
     errors: list[str] = []
 
     def work(k: int) -> None:
-        with RpcClient(*srv.address, timeout=20) as c:
+        with RpcTransport(*srv.address, timeout=20) as c:
             for j in range(20):
                 if c.call("echo", [k, j]) != [k, j]:
                     errors.append(f"client {k} call {j}")
@@ -215,7 +215,7 @@ def test_decoded_object_count_is_bounded_and_answered_with_an_error():
         assert resp[:2] == [1, 2] and "more than 1000 msgpack objects" in resp[2]
         (resp,) = _answer(srv.address, _one_long_array(3, 5000))  # longer than the limit: refused at its header
         assert resp[:2] == [1, 3] and "cannot be decoded" in resp[2]
-        with RpcClient(*srv.address, timeout=5) as c:
+        with RpcTransport(*srv.address, timeout=5) as c:
             assert c.call("ping") is True
     finally:
         srv.stop()
@@ -258,7 +258,7 @@ def _peak_rss_mb(pid: int) -> float:
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs Linux /proc")
 def test_sixteen_mib_of_empty_arrays_does_not_grow_the_server(serve_process):
     proc, addr = serve_process
-    with RpcClient(*addr, timeout=30) as c:
+    with RpcTransport(*addr, timeout=30) as c:
         c.call("ping")
     before = _peak_rss_mb(proc.pid)
     limit = protocol.DEFAULT_MAX_REQUEST_BYTES
@@ -273,7 +273,7 @@ def test_sixteen_mib_of_empty_arrays_does_not_grow_the_server(serve_process):
     assert len(answers) == 4 and all(a and isinstance(a[0][2], str) for a in answers), answers
     grown = _peak_rss_mb(proc.pid) - before
     assert grown < 200.0, f"server peak RSS grew by {grown:.0f} MB"  # unbounded: ~1.2 GB per request
-    with RpcClient(*addr, timeout=30) as c:
+    with RpcTransport(*addr, timeout=30) as c:
         assert c.call("ping") is True
 
 
@@ -289,7 +289,7 @@ def test_pathological_name_pattern_neither_stalls_others_nor_hangs(serve_process
     stop = threading.Event()
 
     def pinger() -> None:
-        with RpcClient(*addr, timeout=30) as c:
+        with RpcTransport(*addr, timeout=30) as c:
             while not stop.is_set():
                 t0 = time.monotonic()
                 c.call("ping")

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from asvsim.rpc import protocol
-from asvsim.rpc.client import RpcClient, RpcError, TransportError
 from asvsim.rpc.protocol import F32
 from asvsim.rpc.server import MethodError, RpcServer
+from asvsim.rpc.transport import RpcError, RpcTransport, TransportError
 
 
 def test_f32_and_f64_are_written_with_their_own_markers():
@@ -107,7 +107,7 @@ def _raw_exchange(addr, payload: bytes, timeout=2.0):
 
 
 def test_calls_and_rpclib_error_strings(server):
-    client = RpcClient(*server.address, timeout=5)
+    client = RpcTransport(*server.address, timeout=5)
     assert client.call("ping") is True
     assert client.call("echo", {"k": [1, 2.5, "s", b"b"]}) == {"k": [1, 2.5, "s", b"b"]}
     assert client.call("add", 2, 3) == 5
@@ -144,7 +144,7 @@ def test_pipelined_requests_are_answered_in_order(server):
 
 
 def test_malformed_msgpack_closes_only_that_connection(server):
-    other = RpcClient(*server.address, timeout=5)
+    other = RpcTransport(*server.address, timeout=5)
     assert other.call("ping") is True
     answers, closed = _raw_exchange(server.address, b"\xc1\xc1\xc1garbage")
     assert answers == [] and closed
@@ -162,7 +162,7 @@ def test_oversized_request_gets_an_error_and_server_stays_up(server):
     answers, closed = _raw_exchange(server.address, payload)
     assert closed
     assert answers and answers[0][1] == 3 and "exceeds the server's limit" in answers[0][2]
-    client = RpcClient(*server.address, timeout=5)
+    client = RpcTransport(*server.address, timeout=5)
     with pytest.raises(RpcError, match="response of .* bytes exceeds"):
         client.call("big", 100 * 1024)
     assert client.call("big", 10) == b"x" * 10
@@ -174,7 +174,7 @@ def test_concurrent_clients(server):
 
     def work(k: int) -> None:
         try:
-            c = RpcClient(*server.address, timeout=10)
+            c = RpcTransport(*server.address, timeout=10)
             for i in range(100):
                 assert c.call("add", k, i) == k + i
             c.close()
@@ -206,7 +206,7 @@ def test_client_reports_a_missing_server():
         port = s.getsockname()[1]
     start = time.monotonic()
     with pytest.raises(TransportError):
-        RpcClient("127.0.0.1", port, timeout=1).call("ping")
+        RpcTransport("127.0.0.1", port, timeout=1).call("ping")
     assert time.monotonic() - start < 5
 
 

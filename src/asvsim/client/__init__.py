@@ -51,7 +51,7 @@ from asvsim.client.utils import (
     write_file,
     write_png,
 )
-from asvsim.rpc.client import RpcError, TransportError
+from asvsim.rpc.transport import RpcError, TransportError
 
 __all__ = [
     "BarometerData",

@@ -32,7 +32,7 @@ from asvsim.client.types import (
     VesselControls,
     VesselState,
 )
-from asvsim.rpc.client import RpcClient
+from asvsim.rpc.transport import RpcTransport
 
 CLIENT_VERSION = 3
 MIN_REQUIRED_SERVER_VERSION = 3
@@ -48,7 +48,7 @@ class VehicleClient:
     """
 
     def __init__(self, ip: str = "", port: int = 41451, timeout_value: float = 3600) -> None:
-        self.client = RpcClient(ip or "127.0.0.1", port, timeout=timeout_value)
+        self.client = RpcTransport(ip or "127.0.0.1", port, timeout=timeout_value)
 
     def close(self) -> None:
         """Close the connection."""

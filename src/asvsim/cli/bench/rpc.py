@@ -3,7 +3,7 @@
 `run_benchmark() -> dict` starts a real `asvsim serve` process with its default set-up (port
 scenario, real-time clock at ClockSpeed 1 with its physics thread running, one MilliAmpere with
 GNSS, IMU and the 450-point single-channel LiDAR "Lidar1") and 640x480 cameras, and measures it
-with `asvsim.rpc.client.RpcClient` from this process:
+with `asvsim.rpc.transport.RpcTransport` from this process:
 
     getVesselState_per_s        sequential getVesselState calls per second, one client
     getLidarData_450_per_s      sequential getLidarData calls per second (450 points a scan), one client
@@ -31,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from asvsim.rpc.client import RpcClient
 from asvsim.rpc.settings import DEFAULT_SETTINGS_JSON
+from asvsim.rpc.transport import RpcTransport
 
 VEHICLE = "MilliAmpere"
 
@@ -67,7 +67,7 @@ def _start_server(folder: Path) -> tuple[subprocess.Popen, int]:
     raise RuntimeError(f"asvsim serve did not start: {err[-2000:]}")
 
 
-def _rate(client: RpcClient, method: str, params: tuple, seconds: float, check=None) -> float:
+def _rate(client: RpcTransport, method: str, params: tuple, seconds: float, check=None) -> float:
     """Sequential calls per second of `method(*params)` during `seconds` (after 3 warm-up calls)."""
     for _ in range(3):
         result = client.call(method, *params)
@@ -101,7 +101,7 @@ def _p99_ms(port: int, seconds: float, clients: int = 3) -> float:
 
     def loop(k: int) -> None:
         try:
-            with RpcClient("127.0.0.1", port, timeout=60) as c:
+            with RpcTransport("127.0.0.1", port, timeout=60) as c:
                 c.call("ping")
                 start.wait()
                 end = time.perf_counter() + seconds
@@ -129,7 +129,7 @@ def run_benchmark(seconds: float = 3.0) -> dict:
     with tempfile.TemporaryDirectory(prefix="asvsim-bench-rpc-") as tmp:
         proc, port = _start_server(Path(tmp))
         try:
-            with RpcClient("127.0.0.1", port, timeout=120) as c:
+            with RpcTransport("127.0.0.1", port, timeout=120) as c:
                 c.call("setVesselControls", VEHICLE, CONTROLS)
                 time.sleep(0.5)  # a LiDAR scan is ready
                 state = _rate(c, "getVesselState", (VEHICLE,), seconds)

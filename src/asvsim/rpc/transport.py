@@ -1,8 +1,10 @@
-"""A synchronous msgpack-RPC client (the transport under `asvsim.client.VesselClient`).
+"""The msgpack-RPC transport under `asvsim.client.VesselClient` (synchronous, one TCP connection).
+
+`asvsim.client` is what users import (ASVSim's client API); this module is only its wire layer.
 
 Like the original client, the TCP connection is opened lazily on the first call, calls are
 synchronous, message ids start at 0 and wrap after 2**30, and an error answer raises `RpcError`
-whose ``str()`` is the server's message. One `RpcClient` may be shared by threads (calls are
+whose ``str()`` is the server's message. One `RpcTransport` may be shared by threads (calls are
 serialised by a lock). A connection that the server closed while it was idle (the server's idle
 timeout, or its slot given to a new client) is noticed before the next request is sent and opened
 again, so that request is never lost.
@@ -18,14 +20,14 @@ from typing import Any
 from asvsim.rpc import protocol
 from asvsim.rpc.protocol import RpcError
 
-__all__ = ["RpcClient", "RpcError", "TransportError"]
+__all__ = ["RpcTransport", "RpcError", "TransportError"]
 
 
 class TransportError(ConnectionError):
     """The connection to the server could not be made or broke during a call."""
 
 
-class RpcClient:
+class RpcTransport:
     """msgpack-RPC over TCP.
 
     Args:
@@ -78,7 +80,7 @@ class RpcClient:
                 self._sock.close()
                 self._sock = None
 
-    def __enter__(self) -> RpcClient:
+    def __enter__(self) -> RpcTransport:
         return self
 
     def __exit__(self, *exc: object) -> None:
