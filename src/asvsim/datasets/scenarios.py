@@ -61,8 +61,3 @@ def scenario_world(spec: str) -> ScenarioWorld:
     if path is None and start is not None and sc.goal_n is not None:
         path = [start[:2], sc.goal_n]
     return ScenarioWorld(spec, scene, None if path is None else np.asarray(path, dtype=float).reshape(-1, 2))
-
-
-# The name `asvsim.datasets.generate` imports; `asvsim.sim.load_scenario` is the scenario loader, this one only
-# resolves dataset specs. Remove once no caller uses it.
-load_scenario = scenario_world
