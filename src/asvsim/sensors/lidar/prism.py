@@ -256,28 +256,7 @@ class PrismLidar:
                 t_in = inf).
             z0: sensor depth (NED, m; negative above the water).
         """
-        n, n_slots, u = t_in.shape
-        # Only the (env, azimuth, slot) triples whose footprint is crossed can return: gather them,
-        # sorted by (env, azimuth), clip with every channel's depth window, and min-reduce per ray.
-        tin = np.ascontiguousarray(np.swapaxes(t_in, 1, 2)).reshape(-1)  # (N * U * K,) env, azimuth, slot
-        idx = np.flatnonzero(np.isfinite(tin))
-        r = np.full((n * u, self.channels), np.inf)
-        if len(idx):
-            e = idx // (u * n_slots)
-            ray = idx // n_slots  # env * U + azimuth
-            kk = idx % n_slots
-            tout = np.swapaxes(t_out, 1, 2).reshape(-1)[idx]
-            k = self.slope[None, :]
-            ta = (z_top[e, kk][:, None] - z0) / k  # (M, C)
-            tb = (z_bottom[e, kk][:, None] - z0) / k
-            hit = np.maximum(tin[idx][:, None], ta)
-            ok = (hit <= np.minimum(tout[:, None], tb)) & (hit <= self.max_planar[None, :])
-            val = np.where(ok, hit, np.inf)
-            starts = np.flatnonzero(np.r_[True, ray[1:] != ray[:-1]])
-            r[ray[starts]] = np.minimum.reduceat(val, starts, axis=0)
-        r = r.reshape(n, u, self.channels)
-        r = np.concatenate([r, r[:, :1]], axis=1)  # +180 deg repeats -180 deg
-        return r.reshape(n, -1)
+        return self.planar_ranges_labelled(t_in, t_out, z_top, z_bottom, z0)[0]
 
     def planar_ranges_labelled(
         self,
