@@ -50,6 +50,8 @@ def files(root: Path) -> set[str]:
          "pose: x and y must lie within +-1e+06 m"),
         ("traffic.toml", OPEN_WATER.format(extra="[traffic]\nspeed_mps = [0.5, 1e300]"),
          "traffic speed_mps: must be within [0, 40] m/s"),
+        ("sonar.toml", OPEN_WATER.format(extra="") + '[[vessels.sensors]]\ntype = "sonar"\nname = "s"\n',
+         "vessels[0].sensors[0]: type must be one of lidar, radar, gnss, imu"),
     ],
 )
 def test_bad_scenario_files_are_named_errors_in_validate_and_run(tmp_path: Path, name, content, message):
@@ -99,3 +101,11 @@ def test_bad_arguments_fail_before_anything_runs(tmp_path: Path, args, message):
     res = asvsim(*args, cwd=tmp_path)
     assert res.returncode == 2 and message in res.stderr, res.stderr
     assert files(tmp_path) == set()
+
+
+def test_deeply_nested_settings_json_is_a_named_error(tmp_path: Path):
+    nested = "[" * 100_000 + "]" * 100_000
+    (tmp_path / "s.json").write_text('{"SettingsVersion": 2, "SimMode": "Vessel", "X": ' + nested + "}")
+    res = asvsim("run", "lake", "--duration", "1", "--settings", "s.json", cwd=tmp_path)
+    assert res.returncode == 2 and "nested too deeply" in res.stderr and "Traceback" not in res.stderr
+

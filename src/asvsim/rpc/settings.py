@@ -362,6 +362,8 @@ def parse_settings(text: str) -> Settings:
         obj = json.loads(text)
     except json.JSONDecodeError as exc:
         raise ValueError(f"settings.json is not valid JSON: {exc}") from exc
+    except RecursionError:
+        raise ValueError("settings.json is nested too deeply to be AirSim settings") from None
     notes: dict[str, list[str]] = {"ignored": [], "unknown": []}
     r = BlockReader(obj, "", _TOP_KEYS, _TOP_IGNORED, notes)
     mode = r.string("SimMode", "Vessel")

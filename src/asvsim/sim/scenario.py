@@ -177,6 +177,10 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
         sensors = v.get("sensors", [])
         if not isinstance(sensors, list) or not all(isinstance(s, dict) for s in sensors):
             raise ValueError(f"{w}.sensors: must be a list of tables")
+        from asvsim.sensors.factory import sensor_cfg_from_table
+
+        for i, table in enumerate(sensors):  # the one parser: what validate accepts, the run builds
+            sensor_cfg_from_table(table, path=f"{w}.sensors[{i}]")
         vessels.append(VesselSpec(vname, vtype, pose, air, tuple(sensors)))
     names = [v.name for v in vessels]
     if len(set(names)) != len(names):
