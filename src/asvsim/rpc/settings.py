@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from asvsim.dynamics.limits import MAX_POSITION_M
 from asvsim.sensors.camera.config import CameraConfig, CaptureCfg, ImageType  # noqa: F401 (ImageType: re-exported)
 from asvsim.sensors.config_check import POSE_KEYS, VIEW_KEYS, BlockReader
 from asvsim.sensors.factory import sensor_cfg_from_airsim
@@ -303,6 +304,9 @@ def _vehicle(
         canonical = next((k for k, a in VESSEL_CAMERA_ALIASES.items() if cn == k or cn in a), cn)
         cams[canonical] = _camera(canonical, co, f"{path}.Cameras.{cn}", defaults, notes, cams.get(canonical))
     pose = {k: r.number(k, math.nan if k in "XYZ" else 0.0, nan_ok=True) for k in _POSE_KEYS}
+    for k in ("X", "Y", "Z"):
+        if math.isfinite(pose[k]) and abs(pose[k]) > MAX_POSITION_M:
+            raise ValueError(f"{path}.{k} must be within +-{MAX_POSITION_M:g} m, got {pose[k]:g}")
     return VehicleSettings(
         name=name,
         vehicle_type=vtype,
