@@ -113,7 +113,8 @@ def test_deeply_nested_settings_json_is_a_named_error(tmp_path: Path):
 def test_settings_position_far_away_is_a_named_error(tmp_path: Path):
     import json
 
-    settings = {"SettingsVersion": 2, "SimMode": "Vessel", "Vehicles": {"V": {"VehicleType": "MilliAmpere", "X": 1e300}}}
+    vehicle = {"VehicleType": "MilliAmpere", "X": 1e300}
+    settings = {"SettingsVersion": 2, "SimMode": "Vessel", "Vehicles": {"V": vehicle}}
     (tmp_path / "s.json").write_text(json.dumps(settings))
     res = asvsim("run", "lake", "--duration", "1", "--settings", "s.json", cwd=tmp_path)
     assert res.returncode == 2 and "Vehicles.V.X must be within +-1e+06 m" in res.stderr
