@@ -105,6 +105,9 @@ def dagger(
     ret = np.zeros(n_envs)
     done_steps = 0
     t0 = time.time()
+    from asvsim.viz.progress import progress_bar
+
+    bar = progress_bar(iterations * steps * n_envs, desc="dagger", unit="step")
     for it in range(iterations):
         beta = beta0**it
         new: list[np.ndarray] = []
@@ -123,6 +126,7 @@ def dagger(
             obs, reward, term, trunc, info = env.step(act)
             ret += reward
             done_steps += n_envs
+            bar.update(n_envs)
             for i in np.flatnonzero(term | trunc):
                 fin = info["final_info"][i]
                 eps += 1
@@ -141,5 +145,6 @@ def dagger(
         history.append(row)
         log(f"[dagger {it}] beta {beta:.3f}  samples {len(x_all)}  episodes {eps}  "
             f"success {row['success_rate']:.2f}  mse {loss:.4f}  {row['wall_s']:.0f} s")  # fmt: skip
+    bar.close()
     env.close()
     return {"iterations": history, "env_steps": iterations * steps * n_envs, "wall_s": round(time.time() - t0, 1)}

@@ -297,7 +297,13 @@ def train(
                 _freeze_actor(self.model.policy, False)
                 log(f"critic warm-up done after {warmup} rollouts; actor released")
 
+        def _on_training_start(self) -> None:
+            from asvsim.viz.progress import progress_bar
+
+            self.bar = progress_bar(max(steps - done0, 1), desc=recipe, unit="step")
+
         def _on_step(self) -> bool:
+            self.bar.update(self.model.n_envs)
             for info in self.locals.get("infos", []):
                 ep = info.get("episode")
                 if ep is None:
@@ -319,6 +325,7 @@ def train(
             return (now - t0 - wall0) < max_minutes * 60
 
         def _on_training_end(self) -> None:
+            self.bar.close()
             self.f.close()
 
     model.learn(total_timesteps=max(steps - done0, 1), callback=_Log(), reset_num_timesteps=resume is None)
