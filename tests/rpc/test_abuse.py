@@ -5,17 +5,15 @@ always serves a new client. Every loop here is bounded in count and time."""
 from __future__ import annotations
 
 import re
-import signal
 import socket
 import struct
-import subprocess
-import sys
 import threading
 import time
 from pathlib import Path
 
 import msgpack
 import pytest
+from serve_process import serve
 
 import asvsim.client as airsim
 from asvsim.rpc import protocol
@@ -226,26 +224,8 @@ def test_decoded_object_count_is_bounded_and_answered_with_an_error():
 
 @pytest.fixture(scope="module")
 def serve_process(tmp_path_factory):
-    folder: Path = tmp_path_factory.mktemp("serve")
-    cmd = [sys.executable, "-m", "asvsim.cli.main", "serve", "--port", "0", "--scenario", "port"]
-    proc = subprocess.Popen(cmd, cwd=folder, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 120
-        line = ""
-        while time.monotonic() < deadline:
-            line = proc.stdout.readline()
-            if "serving" in line or proc.poll() is not None:
-                break
-        found = re.search(r" on (\S+):(\d+) ", line)
-        assert found, (line, proc.poll())
-        yield proc, (found.group(1), int(found.group(2)))
-    finally:
-        proc.send_signal(signal.SIGTERM)
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+    with serve(["--port", "0", "--scenario", "port"], tmp_path_factory.mktemp("serve")) as (proc, host, port, _):
+        yield proc, (host, port)
 
 
 def _peak_rss_mb(pid: int) -> float:

@@ -3,13 +3,10 @@
 from __future__ import annotations
 
 import json
-import re
 import signal
-import subprocess
-import sys
-import time
 
 import pytest
+from serve_process import serve
 
 import asvsim.client as airsim
 
@@ -18,27 +15,9 @@ CAMERAS = ["front_center", "front_right", "front_left", "bottom_center", "back_c
 
 @pytest.fixture
 def serve_process(tmp_path):
-    """`asvsim serve --port 0 --clock lockstep` started in an empty folder; yields (process, port, folder)."""
-    cmd = [sys.executable, "-m", "asvsim.cli.main", "serve", "--port", "0", "--clock", "lockstep"]
-    proc = subprocess.Popen(cmd, cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        deadline = time.monotonic() + 120
-        line = ""
-        while time.monotonic() < deadline:
-            line = proc.stdout.readline()
-            if "serving" in line or proc.poll() is not None:
-                break
-        found = re.search(r" on (\S+):(\d+) ", line)
-        assert found, (line, proc.poll(), proc.stderr.read() if proc.poll() is not None else "")
-        yield proc, found.group(1), int(found.group(2)), tmp_path, line
-    finally:
-        if proc.poll() is None:
-            proc.send_signal(signal.SIGTERM)
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait()
+    """`asvsim serve --port 0 --clock lockstep` in an empty folder: (process, host, port, folder, banner)."""
+    with serve(["--port", "0", "--clock", "lockstep"], tmp_path) as (proc, host, port, banner):
+        yield proc, host, port, tmp_path, banner
 
 
 def test_serve_without_settings_gives_the_default_vessel(serve_process):

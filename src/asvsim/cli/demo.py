@@ -86,7 +86,7 @@ def _channel_recorder(out: Path) -> Callable[[Any, Any], Any]:
 
     def make(sim: Any, path: Any) -> Any:
         from asvsim.viz.mcap_sink import McapSink
-        from asvsim.viz.recorder import RunRecorder, VideoSink
+        from asvsim.viz.recorder import RunRecorder, VideoSink, detail_span_m
 
         folder = out / "channel_dwa"
         folder.mkdir(parents=True, exist_ok=True)
@@ -95,7 +95,7 @@ def _channel_recorder(out: Path) -> Callable[[Any, Any], Any]:
         ego = sim.vessel_names[0]
         sinks: list[Any] = [
             VideoSink(sim.scene, folder / "channel_dwa.mp4", fps=DEMO_RECORD_HZ * DEMO_VIDEO_SPEEDUP,
-                      size=(1280, 720), detail_span_m=max(40.0, 20.0 * float(sim.vessel_params(ego).length_m))),
+                      size=(1280, 720), detail_span_m=detail_span_m(sim.vessel_params(ego).length_m)),
             McapSink(sim.scene, folder / "channel_dwa.mcap", t0_s=float(sim.time_s)),
         ]  # fmt: skip
         try:

@@ -67,14 +67,14 @@ def make_recorder(sim: Any, args: argparse.Namespace, *, ego: str | None = None,
     if not wanted(args):
         return None
     check_arguments(args)
-    from asvsim.viz.recorder import RunRecorder, VideoSink
+    from asvsim.viz.recorder import RunRecorder, VideoSink, detail_span_m
 
     name = ego if ego is not None else sim.vessel_names[0]
     sinks: list[Any] = []
     if args.video:
         length = float(sim.vessel_params(name).length_m)
         sinks.append(VideoSink(sim.scene, args.video, fps=args.fps, size=parse_size(args.size), view=args.view,
-                               detail_span_m=max(40.0, 20.0 * length), png_dir=args.png_dir))  # fmt: skip
+                               detail_span_m=detail_span_m(length), png_dir=args.png_dir))  # fmt: skip
     if args.mcap:
         from asvsim.viz.mcap_sink import McapSink
 

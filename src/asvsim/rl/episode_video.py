@@ -42,14 +42,14 @@ def record_episode(
     """
     from asvsim.envs.port_navigation import PortNavigationEnv
     from asvsim.rl.training import eval_world_seeds, variant_of
-    from asvsim.viz.recorder import RunRecorder, VideoSink
+    from asvsim.viz.recorder import RunRecorder, VideoSink, detail_span_m
 
     world_seed = eval_world_seeds(world + 1)[world]
     env = PortNavigationEnv(variant=variant_of(env_id), world_seeds=(world_seed,))
     obs, _ = env.reset(seed=seed)
     sim = env.simulator
     ego = sim.vessel_names[0]
-    span = max(40.0, 20.0 * float(sim.vessel_params(ego).length_m))
+    span = detail_span_m(sim.vessel_params(ego).length_m)
     sinks: list[Any] = [VideoSink(sim.scene, video, fps=fps, size=size, detail_span_m=span)]
     if mcap is not None:
         from asvsim.viz.mcap_sink import McapSink

@@ -29,6 +29,7 @@ import numpy as np
 from asvsim.viz import palette
 from asvsim.viz.codec import frame_to_json, scene_to_json
 from asvsim.viz.frame import hull_boxes
+from asvsim.viz.panels import radar_rgb
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SceneObject, extrude
 
@@ -53,27 +54,6 @@ def _jpeg(rgb: np.ndarray, quality: int = 85) -> bytes:
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="JPEG", quality=quality)
     return buf.getvalue()
-
-
-#: Largest side of a recorded radar image, px (larger displays are scaled down with a box filter).
-RADAR_MAX_PX = 512
-
-
-def radar_rgb(image: np.ndarray, max_px: int = RADAR_MAX_PX) -> np.ndarray:
-    """A radar display as RGB uint8 at most `max_px` wide (float [0, 1] displays drawn in green)."""
-    from PIL import Image
-
-    a = np.asarray(image)
-    if a.ndim == 3:
-        img = Image.fromarray(np.ascontiguousarray(a[..., :3], dtype=np.uint8))
-        if max(img.size) > max_px:
-            img = img.resize((max_px, max_px * img.height // img.width), Image.Resampling.BOX)
-        return np.asarray(img)
-    f = Image.fromarray(np.ascontiguousarray(a, dtype=np.float32), mode="F")
-    if max(f.size) > max_px:
-        f = f.resize((max_px, max_px * f.height // f.width), Image.Resampling.BOX)
-    v = np.clip(np.nan_to_num(np.asarray(f)), 0.0, 1.0)
-    return (v[..., None] * np.asarray(palette.RADAR_ECHO, np.float32)).astype(np.uint8)
 
 
 class McapSink:

@@ -28,22 +28,32 @@ def fit(image: np.ndarray, width: int, height: int) -> Image.Image:
     return out
 
 
+#: Largest side of a recorded radar image, px (larger displays are scaled down with a box filter).
+RADAR_MAX_PX = 512
+
+
+def radar_rgb(image: np.ndarray, max_px: int = RADAR_MAX_PX) -> np.ndarray:
+    """A radar display as RGB uint8 at most `max_px` wide (float [0, 1] displays drawn in green)."""
+    a = np.asarray(image)
+    if a.ndim == 3:
+        img = Image.fromarray(np.ascontiguousarray(a[..., :3], dtype=np.uint8))
+        if max(img.size) > max_px:
+            img = img.resize((max_px, max_px * img.height // img.width), Image.Resampling.BOX)
+        return np.asarray(img)
+    f = Image.fromarray(np.ascontiguousarray(a, dtype=np.float32), mode="F")
+    if max(f.size) > max_px:
+        f = f.resize((max_px, max_px * f.height // f.width), Image.Resampling.BOX)
+    v = np.clip(np.nan_to_num(np.asarray(f)), 0.0, 1.0)
+    return (v[..., None] * np.asarray(palette.RADAR_ECHO, np.float32)).astype(np.uint8)
+
+
 def radar_panel(radar: np.ndarray | None, size_px: int) -> Image.Image:
     """The radar display (echo strength in green on black, radar at the centre), with range rings."""
     if radar is None:
         img = Image.new("RGB", (size_px, size_px), palette.PANEL)
         ImageDraw.Draw(img).text((8, 8), "no radar", fill=palette.TEXT, font=font(14))
         return img
-    r = np.asarray(radar)
-    if r.ndim == 2:  # scale the float image down first (box filter), then colour the small one
-        small = Image.fromarray(np.ascontiguousarray(r, dtype=np.float32), mode="F")
-        scale = min(size_px / small.width, size_px / small.height)
-        w, h = max(1, int(small.width * scale)), max(1, int(small.height * scale))
-        v = np.clip(np.nan_to_num(np.asarray(small.resize((w, h), Image.Resampling.BOX))), 0.0, 1.0)
-        rgb = (v[..., None] * np.asarray(palette.RADAR_ECHO, np.float32)).astype(np.uint8)
-    else:
-        rgb = r[..., :3].astype(np.uint8)
-    img = fit(rgb, size_px, size_px)
+    img = fit(radar_rgb(radar, size_px), size_px, size_px)  # scaled down before it is coloured
     draw = ImageDraw.Draw(img)
     c = size_px / 2
     for k in (1, 2, 3, 4):

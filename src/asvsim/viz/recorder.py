@@ -23,7 +23,7 @@ import queue
 import threading
 from collections import deque
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 import numpy as np
@@ -36,6 +36,11 @@ from asvsim.world.scene import Scene
 
 #: Longest trail kept, samples.
 TRAIL_FRAMES = 2000
+
+
+def detail_span_m(length_m: float) -> float:
+    """Side of the detail map around a vessel of length `length_m`, m: 20 lengths, at least 40 m."""
+    return max(40.0, 20.0 * float(length_m))
 
 
 @dataclass(frozen=True)
@@ -208,14 +213,11 @@ class RunRecorder:
         t = float(self.sim.time_s)
         if t + 1e-9 < self._next_s:
             return False
-        st = self.sim.vessel_state(self.ego)
-        self._trail.append((float(st.eta_n[0]), float(st.eta_n[1])))
         data = sensor_data(self.sim, self.ego)
         first_camera = next(iter(data["cameras"].values()), None)
         frame = from_simulator(
             self.sim,
             self.ego,
-            trail_n=np.asarray(self._trail),
             waypoints_n=self.waypoints_n,
             plan_n=plan_n,
             lidar=data["lidar"],
@@ -223,6 +225,8 @@ class RunRecorder:
             camera_rgb=None if first_camera is None else first_camera.rgb,
             notes=notes,
         )
+        self._trail.append((float(frame.ego_eta_n[0]), float(frame.ego_eta_n[1])))
+        frame = replace(frame, trail_n=np.asarray(self._trail))
         events: tuple[str, ...] = ()
         if frame.collided and not self._collided:
             events = (f"collision of {self.ego} with {self.sim.collision_info(self.ego).object_name}",)
@@ -322,7 +326,7 @@ class SimVideoRecorder(RunRecorder):
             raise ValueError(f"recording ego {name!r} is not a vessel; vessels: {list(sim.vessel_names)}")
         length = float(sim.vessel_params(name).length_m)
         self.video = VideoSink(
-            sim.scene, path, fps=fps, size=size, view=view, detail_span_m=max(40.0, 20.0 * length), png_dir=png_dir
+            sim.scene, path, fps=fps, size=size, view=view, detail_span_m=detail_span_m(length), png_dir=png_dir
         )
         super().__init__(sim, [self.video], ego=ego, rate_hz=fps, waypoints_n=waypoints_n)
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from asvsim.viz import palette
 from asvsim.viz.frame import hull_boxes
-from asvsim.viz.mcap_sink import radar_rgb
+from asvsim.viz.panels import radar_rgb
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SemanticClass
 
