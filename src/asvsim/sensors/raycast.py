@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from asvsim.sensors import embree_packets
 from asvsim.sensors.ray_kernels import first_hits, hit_objects, prepare_rays, to_float32
 from asvsim.world.scene import TriangleMesh
 
@@ -116,12 +117,16 @@ class Rays:
 class MeshCaster:
     """Embree scene of one `TriangleMesh`; thread-safe casts, optionally split over threads.
 
+    Rays are traced in packets of eight (`embree_packets`, about twice embreex's single-ray rate)
+    where the Embree library is found, else one at a time through `embreex`.
+
     Args:
         mesh: triangles in the world NED frame.
         threads: worker threads used for large batches (Embree releases the GIL); 1 = no pool.
+        packets: trace in packets (None: where available, see `embree_packets.available`).
     """
 
-    def __init__(self, mesh: TriangleMesh, *, threads: int = 1) -> None:
+    def __init__(self, mesh: TriangleMesh, *, threads: int = 1, packets: bool | None = None) -> None:
         if threads < 1:
             raise ValueError(f"threads must be >= 1, got {threads}")
         self.mesh = mesh
@@ -131,21 +136,31 @@ class MeshCaster:
         verts = np.asarray(mesh.vertices_n, dtype=float)
         self.n_triangles = int(len(tris))
         self._object_index = np.asarray(mesh.object_index, dtype=np.int32)
+        if packets is None:
+            packets = embree_packets.available()
+        self.packets = bool(packets) and self.n_triangles > 0
+        self._scene = None
+        self._packet_scene: embree_packets.PacketScene | None = None
         if self.n_triangles:
-            import embreex.mesh_construction as emc
-            import embreex.rtcore_scene as ers
-
             v0, v1, v2 = verts[tris[:, 0]], verts[tris[:, 1]], verts[tris[:, 2]]
             n = np.cross(v1 - v0, v2 - v0)
             area2 = np.linalg.norm(n, axis=1, keepdims=True)
             self._normals = np.divide(n, area2, out=np.zeros_like(n), where=area2 > 0)
-            self._scene = ers.EmbreeScene()
-            emc.TriangleMesh(self._scene, verts.astype(np.float32), tris.astype(np.int32))
+            if self.packets:
+                self._packet_scene = embree_packets.PacketScene(verts, tris)
+            else:
+                import embreex.mesh_construction as emc
+                import embreex.rtcore_scene as ers
+
+                self._scene = ers.EmbreeScene()
+                emc.TriangleMesh(self._scene, verts.astype(np.float32), tris.astype(np.int32))
         else:
             self._normals = np.zeros((0, 3))
-            self._scene = None
 
     def _run(self, o: np.ndarray, d: np.ndarray, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        if self._packet_scene is not None:
+            return self._packet_scene.run(o, d, t)
+        assert self._scene is not None, "cast_rays returns early on an empty mesh"
         res = self._scene.run(o, d, dists=t, output=1)
         return res["tfar"], res["primID"], res["Ng"]
 
@@ -192,7 +207,7 @@ class MeshCaster:
     ) -> RayHits:
         """`cast` for prepared rays."""
         m = len(rays)
-        if self._scene is None or m == 0:
+        if self.n_triangles == 0 or m == 0:
             return RayHits.misses(m, normals)
         tfar, prim, ng = self._cast_raw(rays.o32, rays.d32, rays.r32)
         dist, idx = first_hits(tfar, prim, ng, rays.d32, cull_backfaces)
@@ -226,7 +241,7 @@ class MeshCaster:
         return RayHits(dist, obj, normal)
 
     def close(self) -> None:
-        """Stop the worker threads (if any)."""
+        """Stop the worker threads (if any); the Embree scene is released when the caster is."""
         if self._pool is not None:
             self._pool.shutdown()
             self._pool = None
@@ -271,16 +286,20 @@ class SceneCaster:
         static_mesh: the scene's static triangles (`Scene.static_mesh()`).
         threads: worker threads for large batches.
         merge_below: static triangle count up to which static and dynamic meshes are merged.
+        packets: trace in packets of eight (None: where available; see `MeshCaster`).
     """
 
-    def __init__(self, static_mesh: TriangleMesh, *, threads: int = 1, merge_below: int = 20_000) -> None:
+    def __init__(
+        self, static_mesh: TriangleMesh, *, threads: int = 1, merge_below: int = 20_000, packets: bool | None = None
+    ) -> None:
         if threads < 1:
             raise ValueError(f"threads must be >= 1, got {threads}")
         self.threads = threads
         self.static_mesh = static_mesh
         self.merge = len(static_mesh.triangles) <= merge_below
+        self.packets = packets
         # the casters stay single-threaded: `cast` splits whole batches over this object's own pool
-        self.static = MeshCaster(static_mesh)
+        self.static = MeshCaster(static_mesh, packets=packets)
         self.dynamic: MeshCaster | None = None
         self._merged: MeshCaster | None = None
         self._pool: ThreadPoolExecutor | None = None
@@ -294,9 +313,9 @@ class SceneCaster:
         if mesh is None or len(mesh.triangles) == 0:
             return
         if self.merge:
-            self._merged = MeshCaster(TriangleMesh.concatenate([self.static_mesh, mesh]))
+            self._merged = MeshCaster(TriangleMesh.concatenate([self.static_mesh, mesh]), packets=self.packets)
         else:
-            self.dynamic = MeshCaster(mesh)
+            self.dynamic = MeshCaster(mesh, packets=self.packets)
 
     def cast(
         self,

@@ -70,6 +70,12 @@ def run_benchmark(quick: bool = False, quiet: bool = False) -> dict:
     t = _times_ms(lambda: caster.cast(o, d, 1000.0), max(3, rep // 2))
     out["lidar_rays_per_s"] = round(n_rays / (float(np.median(t)) / 1e3))
     out["lidar_rays_per_s_best"] = round(n_rays / (float(t.min()) / 1e3))
+    out["lidar_packets"] = caster.static.packets
+    # the same cast with embreex's one-ray-at-a-time loop, measured in the same run (the reference)
+    single = SceneCaster(static, packets=False)
+    single.set_dynamic(hulls)
+    t = _times_ms(lambda: single.cast(o, d, 1000.0), max(3, rep // 2))
+    out["lidar_rays_per_s_single_ray"] = round(n_rays / (float(np.median(t)) / 1e3))
     threads = os.cpu_count() or 1
     if threads > 1:
         mt = SceneCaster(static, threads=threads)
