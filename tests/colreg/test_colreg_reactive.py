@@ -161,3 +161,42 @@ def test_monitor_and_reactive_agree_on_roles():
     assert mon.update(0.0, me, [other])["0"]["encounter"] == "CROSSING_GIVE_WAY"
     assert reactive_command(me, [other], ReactiveMemory(), P)[0] is not None
     assert reactive_command(other, [me], ReactiveMemory(), P)[0] is None
+
+
+def _cpa(p_me, v_me, p_tgt, v_tgt):
+    """Closest range (m) and its time (s) of two straight tracks, written out independently."""
+    dp = np.subtract(p_tgt, p_me)
+    dv = np.subtract(v_tgt, v_me)
+    t = -float(dp @ dv) / float(dv @ dv)
+    return float(np.linalg.norm(dp + dv * max(t, 0.0))), t
+
+
+def test_slackens_speed_when_no_turn_clears():
+    """Rule 8(e): a fast target close on the starboard bow; no starboard turn up to 90 deg clears at 5 m/s."""
+    me = ShipTrack(0.0, 0.0, 0.0, 5.0, 0.0, 50.0)
+    tgt = ShipTrack(100.0, 200.0, -0.5, 5.0, -0.5, 50.0)
+    for deg in np.arange(30.0, 90.01, 0.5):
+        c = math.radians(deg)
+        r, t = _cpa([0.0, 0.0], [5.0 * math.cos(c), 5.0 * math.sin(c)], [100.0, 200.0], tgt.velocity)
+        assert t > 0.0 and r < P.r_pref_m  # a turn alone never clears at full speed
+    (course, speed), memory = reactive_command(me, [tgt], ReactiveMemory(), P, min_speed_mps=2.0)
+    assert speed == pytest.approx(2.5)  # the apparent reduction: min(5 m/s, 0.5 x 5 m/s)
+    assert math.radians(30.0) - 1e-9 <= course <= math.radians(90.0) + 1e-9
+    r, t = _cpa([0.0, 0.0], [speed * math.cos(course), speed * math.sin(course)], [100.0, 200.0], tgt.velocity)
+    assert r >= P.r_pref_m or t <= 0.0
+    assert memory.speed_mps == pytest.approx(2.5)
+    # held while giving way, and never below the model's steady minimum
+    assert reactive_command(me, [tgt], memory, P, min_speed_mps=2.0)[0] == (course, speed)
+    (_, slow), _ = reactive_command(me, [tgt], ReactiveMemory(), P, min_speed_mps=4.0)
+    assert slow == pytest.approx(4.0)
+    # a turn that clears at full speed keeps the speed (Rule 16)
+    (_, kept), _ = reactive_command(me, [ShipTrack(1500.0, 1500.0, -math.pi / 2, 5.0, -math.pi / 2, 50.0)],
+                                    ReactiveMemory(), P, min_speed_mps=2.0)  # fmt: skip
+    assert kept == pytest.approx(5.0)
+
+
+@pytest.mark.parametrize("bad", [-1.0, math.inf, math.nan, "2"])
+def test_min_speed_must_be_a_finite_speed(bad):
+    me = ShipTrack(0.0, 0.0, 0.0, 5.0, 0.0, 50.0)
+    with pytest.raises(ValueError, match="min_speed_mps"):
+        reactive_command(me, [], ReactiveMemory(), P, min_speed_mps=bad)

@@ -16,7 +16,11 @@ Behaviour (`params` are scaled per pair with `ColregParams.for_pair`; encounters
   on the starboard side; Rules 13-15), `me` turns to starboard from its course at that moment by the
   smallest change in [delta_course_app (30 deg, readily apparent, Rule 8), give_way_max_course_change]
   (steps of give_way_step) whose predicted CPA with every ship it gives way to is at least r_pref (or
-  lies behind), keeps its speed (Rule 16: early and substantial action), and holds that course.
+  lies behind), keeps its speed (Rule 16: early and substantial action), and holds that course. When no
+  turn up to give_way_max_course_change clears at its speed, it also slackens speed (Rule 8(e)) by the
+  readily apparent change (`scores.apparent_speed_change`: min(delta_speed_app, delta_speed_red_app x
+  speed), not below `min_speed_mps`, the slowest speed its model sails steadily) and takes the smallest
+  turn that clears at that speed (the largest turn if none does).
 - Stand on (Rule 17): otherwise it keeps to its plan (None), except that when a ship it stands on for
   has come within r_colregs_4 (stage 4) with a predicted CPA below r_min, it acts on its own (Rule 17(b))
   with the same starboard turn (never to port, Rule 17(c)).
@@ -37,6 +41,7 @@ from numpy.typing import NDArray
 from asvsim.colreg.classify import Encounter, sector
 from asvsim.colreg.geometry import cpa_tcpa, wrap_2pi, wrap_pi
 from asvsim.colreg.params import ColregParams
+from asvsim.colreg.scores import apparent_speed_change
 from asvsim.colreg.track import ShipTrack
 
 Command = tuple[float, float] | None
@@ -65,18 +70,34 @@ class ReactiveMemory:
 
 
 def _turn(me: ShipTrack, base: float, pos: NDArray[np.float64], vel: NDArray[np.float64],
-          r_pref: NDArray[np.float64], params: ColregParams) -> float:
-    """Smallest starboard course change (rad) from `base` that clears every ship given (rows of pos, vel)."""
+          r_pref: NDArray[np.float64], params: ColregParams, speed: float) -> float | None:
+    """Smallest starboard course change (rad) from `base` that clears every ship given, sailing at `speed`.
+
+    Ships are rows of pos, vel; `speed` in m/s. None when no change up to give_way_max_course_change does.
+    """
     n = int(math.floor((params.give_way_max_course_change_rad - params.delta_course_app_rad)
                        / params.give_way_step_rad + 1e-9)) + 1
     for i in range(max(n, 1)):
         delta = params.delta_course_app_rad + i * params.give_way_step_rad
         course = base + delta
-        v_me = np.array([me.sog * math.cos(course), me.sog * math.sin(course)])
+        v_me = np.array([speed * math.cos(course), speed * math.sin(course)])
         cpa, tcpa = cpa_tcpa(me.position, v_me, pos, vel)
         if np.all((tcpa <= 0.0) | (cpa >= r_pref)):
             return delta
-    return params.give_way_max_course_change_rad
+    return None
+
+
+def _manoeuvre(me: ShipTrack, base: float, speed: float, pos: NDArray[np.float64], vel: NDArray[np.float64],
+               r_pref: NDArray[np.float64], params: ColregParams, min_speed: float) -> tuple[float, float]:
+    """(course change, speed): the smallest clearing turn at `speed`, else with an apparent speed reduction."""
+    delta = _turn(me, base, pos, vel, r_pref, params, speed)
+    if delta is not None:
+        return delta, speed
+    slow = max(min_speed, speed - apparent_speed_change(speed, params))
+    if slow < speed:
+        delta = _turn(me, base, pos, vel, r_pref, params, slow)
+        return (params.give_way_max_course_change_rad if delta is None else delta), slow
+    return params.give_way_max_course_change_rad, speed
 
 
 def reactive_command(
@@ -84,14 +105,20 @@ def reactive_command(
     others: Mapping[Hashable, ShipTrack] | Sequence[ShipTrack],
     memory: ReactiveMemory,
     params: ColregParams,
+    min_speed_mps: float = 0.0,
 ) -> tuple[Command, ReactiveMemory]:
-    """The reactive ship's command and its new memory (see the module docstring)."""
+    """The reactive ship's command and its new memory (see the module docstring).
+
+    `min_speed_mps`: the slowest speed (m/s, >= 0) the ship may slacken to (its model's steady minimum).
+    """
     if not isinstance(me, ShipTrack):
         raise ValueError(f"me must be a ShipTrack, got {type(me).__name__}")
     if not isinstance(memory, ReactiveMemory):
         raise ValueError(f"memory must be a ReactiveMemory, got {type(memory).__name__}")
     if not isinstance(params, ColregParams):
         raise ValueError(f"params must be a ColregParams, got {type(params).__name__}")
+    if not (isinstance(min_speed_mps, (int, float)) and 0.0 <= min_speed_mps < math.inf):
+        raise ValueError(f"min_speed_mps must be a finite speed >= 0 (m/s), got {min_speed_mps!r}")
     named: dict[Hashable, ShipTrack] = (dict(others) if isinstance(others, Mapping)
                                         else {i: tr for i, tr in enumerate(others)})
     for key, tr in named.items():
@@ -135,17 +162,19 @@ def reactive_command(
             return None, ReactiveMemory()
         base = memory.base_course_rad
         delta = float(wrap_pi(memory.course_rad - base))
+        speed = memory.speed_mps
         if new:
             rows = [index[k] for k in (*kept, *new)]
-            delta = max(delta, _turn(me, base, pos[rows], vel[rows], r_pref[rows], params))
+            d_new, s_new = _manoeuvre(me, base, speed, pos[rows], vel[rows], r_pref[rows], params, min_speed_mps)
+            delta, speed = max(delta, d_new), min(speed, s_new)
         course = float(wrap_pi(base + delta))
-        held = ReactiveMemory(tuple(kept + new), base, course, memory.speed_mps)
-        return (course, memory.speed_mps), held
+        held = ReactiveMemory(tuple(kept + new), base, course, speed)
+        return (course, speed), held
 
     if not np.any(must):
         return None, memory
     acting = np.flatnonzero(must)
     base = me.cog
-    delta = _turn(me, base, pos[acting], vel[acting], r_pref[acting], params)
+    delta, speed = _manoeuvre(me, base, me.sog, pos[acting], vel[acting], r_pref[acting], params, min_speed_mps)
     course = float(wrap_pi(base + delta))
-    return (course, me.sog), ReactiveMemory(tuple(keys[i] for i in acting), base, course, me.sog)
+    return (course, speed), ReactiveMemory(tuple(keys[i] for i in acting), base, course, speed)

@@ -183,7 +183,7 @@ def _target_object(t: ShipSpec, vessel: str, params: ColregParams | None) -> Tra
         speed_mps=float(t.speed_mps), length_m=float(p.length_m), beam_m=float(p.beam_m),
         height_m=max(1.5, 0.2 * float(p.length_m)), draft_m=float(p.draft_m), waypoints_n=route,
         model_type=vessel, behaviour=behaviour, ignores_rules=bool(t.ignores_rules) and behaviour == "reactive",
-        policy=colreg_policy(params) if behaviour == "reactive" else None,
+        policy=colreg_policy(params, min_steady_speed(vessel)) if behaviour == "reactive" else None,
     )  # fmt: skip
 
 

@@ -22,13 +22,17 @@ def track_of(rec: ShipRecord) -> ShipTrack:
     return ShipTrack(rec.x_n, rec.y_n, rec.psi, max(0.0, rec.sog), rec.cog, rec.length)
 
 
-def colreg_policy(params: ColregParams | None = None) -> ReactivePolicy:
-    """The reactive policy of a COLREG-abiding target ship (gives way by Rules 13-16, stands on by 17)."""
+def colreg_policy(params: ColregParams | None = None, min_speed_mps: float = 0.0) -> ReactivePolicy:
+    """The reactive policy of a COLREG-abiding target ship (gives way by Rules 13-16, stands on by 17).
+
+    `min_speed_mps`: the slowest speed (m/s) it slackens to when a turn alone does not clear (its model's
+    steady minimum, `harness.min_steady_speed`).
+    """
     p = params if params is not None else ColregParams()
 
     def policy(me: ShipRecord, others: tuple[ShipRecord, ...], memory: Any) -> tuple[tuple[float, float] | None, Any]:
         mem = memory if isinstance(memory, ReactiveMemory) else ReactiveMemory()
-        command, mem = reactive_command(track_of(me), {o.name: track_of(o) for o in others}, mem, p)
+        command, mem = reactive_command(track_of(me), {o.name: track_of(o) for o in others}, mem, p, min_speed_mps)
         return command, mem
 
     return policy
