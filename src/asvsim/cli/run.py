@@ -87,7 +87,7 @@ def run(args: argparse.Namespace) -> int:
     check_output_file(args.out, "--out")
     if recording.wanted(args):
         recording.check_arguments(args)
-    if args.scenario in PLANNING_EXAMPLES:
+    if args.scenario in PLANNING_EXAMPLES or getattr(args, "planner", None):
         from asvsim.planning.examples import run_example
 
         return run_example(args, recorder=lambda sim, path: recording.make_recorder(sim, args, waypoints_n=path))

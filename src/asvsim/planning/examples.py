@@ -18,6 +18,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -33,7 +34,10 @@ EXAMPLES = {"channel-dwa": "dwa", "channel-mppi": "mppi"}
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of the planning examples (added to ``asvsim run``)."""
-    g = parser.add_argument_group("planning examples (channel-dwa, channel-mppi)")
+    g = parser.add_argument_group("planning examples (channel-dwa, channel-mppi) and --planner runs")
+    g.add_argument("--planner", choices=("dwa", "mppi"), default=None,
+                   help="sail the scenario's route (its `route`, else its `goal`) with this planner: "
+                        "any scenario file or bundled world, chart worlds too")  # fmt: skip
     g.add_argument("--out-dir", default=None, help="output folder (default runs/NAME)")
     g.add_argument("--prediction", choices=("linear", "model"), default="linear",
                    help="DWA trajectory model: the paper's linear model or the vessel dynamics")  # fmt: skip
@@ -49,7 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def config_from_args(args: argparse.Namespace) -> ChannelRunConfig:
     """The run configuration of the CLI arguments (ValueError names a bad field)."""
     cfg = ChannelRunConfig(
-        planner=EXAMPLES[args.scenario],  # type: ignore[arg-type]
+        planner=getattr(args, "planner", None) or EXAMPLES[args.scenario],  # type: ignore[arg-type]
         prediction=args.prediction,
         obstacles=args.obstacles,
         max_time_s=float(args.max_time),
@@ -84,13 +88,23 @@ def write_csv(run: ChannelRun, path: str) -> None:
 
 
 def run_example(args: argparse.Namespace, recorder: Callable[[Any, np.ndarray], Any] | None = None) -> int:
-    """Run ``args.scenario`` (a key of :data:`EXAMPLES`) and print the summary.
+    """Run ``args.scenario`` and print the summary.
+
+    ``args.scenario`` is a key of :data:`EXAMPLES`, or any scenario with ``args.planner`` (its route from
+    its first vessel, see :mod:`asvsim.planning.scene_route`).
 
     `recorder(sim, waypoints_n)` may make a recorder (an object with ``capture(plan_n=..., values=...)`` and
     ``close()``, e.g. `asvsim.viz.recorder.RunRecorder`) that sees every step of the run.
     Returns the exit status: 0 on success, 1 when the vessel collided or missed waypoints.
     """
     cfg = config_from_args(args)
+    route = None
+    if args.scenario not in EXAMPLES:
+        from asvsim.planning.scene_route import route_of_scenario
+        from asvsim.sim import load_scenario
+
+        route = route_of_scenario(load_scenario(args.scenario))
+        cfg = replace(cfg, vessel=route.vessel)
     made: list[Any] = []
 
     def on_step(sim: Any, plan_n: np.ndarray | None, path: np.ndarray, planned: dict[str, float]) -> None:
@@ -100,11 +114,11 @@ def run_example(args: argparse.Namespace, recorder: Callable[[Any, np.ndarray], 
             made[0].capture(plan_n=plan_n, values=planned)
 
     try:
-        run = run_channel(cfg, on_step=on_step if recorder is not None else None)
+        run = run_channel(cfg, route, on_step=on_step if recorder is not None else None)
     finally:
         if made and made[0] is not None:
             made[0].close()
-    out_dir = args.out_dir or f"runs/{args.scenario}"
+    out_dir = args.out_dir or f"runs/{Path(str(args.scenario)).stem}"
     summary = write_outputs(run, out_dir, plots=not args.no_plots)
     if getattr(args, "out", None):
         write_csv(run, args.out)

@@ -40,6 +40,7 @@ from asvsim.planning.metrics import PathErrors, summarize, waypoint_errors
 from asvsim.planning.model_prediction import ModelPredictor
 from asvsim.planning.mppi import MPPIConfig, MPPIPlanner, MPPIResult
 from asvsim.planning.obstacle_map import ObstacleMap
+from asvsim.planning.scene_route import SceneRoute
 from asvsim.vessels import get_vessel
 
 __all__ = ["ChannelRunConfig", "ChannelRun", "run_channel", "radar_obstacle_map"]
@@ -125,7 +126,7 @@ class ChannelRun:
     """
 
     config: ChannelRunConfig
-    scenario: ChannelScenario
+    scenario: ChannelScenario | SceneRoute
     time_s: np.ndarray
     eta_n: np.ndarray
     nu_b: np.ndarray
@@ -208,13 +209,14 @@ StepHook = Callable[[Any, "np.ndarray | None", np.ndarray, dict[str, float]], No
 
 def run_channel(
     config: ChannelRunConfig | None = None,
-    scenario: ChannelScenario | None = None,
+    scenario: ChannelScenario | SceneRoute | None = None,
     *,
     on_step: StepHook | None = None,
 ) -> ChannelRun:
     """Run the channel experiment closed loop in the :class:`asvsim.sim.Simulator`; see the module doc.
 
-    `on_step` (for recordings) sees the simulator after every step; it must not change it.
+    `scenario`: the paper's channel (default) or a `SceneRoute` through any world (a scenario file,
+    a chart world). `on_step` (for recordings) sees the simulator after every step; it must not change it.
     """
     from asvsim.sim import Simulator
     from asvsim.sim.scenario import VesselSpec

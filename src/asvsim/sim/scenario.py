@@ -7,6 +7,8 @@ Top-level keys of a scenario (TOML, or YAML with PyYAML; degrees at this edge, S
     mode                    "paper" (default) or "asvsim"
     physics_dt_s            fixed physics step, s (default 0.01)
     goal                    [x, y] world NED, m: the route end used for traffic (optional)
+    route                   [[x, y], ...] world NED, m: waypoints the first vessel sails with a planner
+                            (`asvsim run SCENARIO --planner dwa`); default [goal] (optional)
     [world]                 see `asvsim.world.environments` (geometry or [world.pcg])
     [[vessels]]             name, type (vessel registry name), pose = [x, y, heading_deg]
                             (default: the PCG start or the origin), air_draft_m (optional),
@@ -41,8 +43,8 @@ from asvsim.world.pcg import PortChannel
 from asvsim.world.scene import Scene
 from asvsim.world.traffic import TrafficConfig
 
-TOP_KEYS = {"name", "description", "seed", "mode", "physics_dt_s", "goal", "world", "vessels", "disturbances",
-            "traffic"}  # fmt: skip
+TOP_KEYS = {"name", "description", "seed", "mode", "physics_dt_s", "goal", "route", "world", "vessels",
+            "disturbances", "traffic"}  # fmt: skip
 VESSEL_KEYS = {"name", "type", "pose", "air_draft_m", "sensors"}
 DISTURBANCE_KEYS = {"current_speed_mps", "current_dir_deg", "wind_speed_mps", "wind_dir_deg", "wind_force_n",
                     "wind_force_dir_deg"}  # fmt: skip
@@ -97,6 +99,7 @@ class Scenario:
     port: PortChannel | None = None
     description: str = ""
     source: str = ""
+    route_n: np.ndarray | None = None
 
 
 def parse_scenario(data: dict, origin: str = "<scenario>", default_name: str = "scenario") -> Scenario:
@@ -146,6 +149,14 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
             raise ValueError(f"goal: must be [x, y] in metres, got {data['goal']!r}")
     elif port is not None:
         goal = port.goal(port.segments).centre_n
+    route = None
+    if "route" in data:
+        r = data["route"]
+        if not (isinstance(r, list) and r and all(_is_xy(q) for q in r)):
+            raise ValueError(f"route: must be a list of [x, y] waypoints in metres, got {r!r}")
+        route = np.asarray(r, dtype=float)
+        if np.abs(route).max() > MAX_POSITION_M:
+            raise ValueError(f"route: waypoints must lie within +-{MAX_POSITION_M:g} m")
 
     vessels_raw = data.get("vessels", [])
     if not isinstance(vessels_raw, list) or not vessels_raw:
@@ -221,7 +232,7 @@ def _parse(data: dict, default_name: str, origin: str) -> Scenario:
         raise ValueError("description: must be a string")
     return Scenario(name=name, scene=scene, vessels=tuple(vessels), seed=seed, mode=mode, physics_dt_s=dt,
                     disturbances=d, traffic=traffic, traffic_path_n=path, goal_n=goal, port=port,
-                    description=desc, source=origin)  # fmt: skip
+                    description=desc, source=origin, route_n=route)  # fmt: skip
 
 
 def _num(q: Any) -> bool:

@@ -157,9 +157,18 @@ class ServiceCore:
         return sensor_from_cfg(cfg, rng=np.random.default_rng(seed))
 
     def _world_origin_geo(self) -> dict[str, float]:
-        """Geodetic point of the world NED origin, such that the player start is OriginGeopoint."""
+        """Geodetic point of the world NED origin, such that the player start is OriginGeopoint.
+
+        A chart world's frame is fixed by its chart (`scene.metadata["chart"]["geo_origin"]`): there the
+        GNSS reports the real position of every point and the settings' OriginGeopoint does not apply.
+        """
         import pymap3d
 
+        meta = self._scenario.scene.metadata
+        chart = meta.get("chart") if isinstance(meta, dict) else None
+        if isinstance(chart, dict) and chart.get("geo_origin"):
+            geo = chart["geo_origin"]
+            return {k: float(geo[k]) for k in ("latitude_deg", "longitude_deg", "altitude_m") if k in geo}
         st = self.settings
         lat, lon, alt = pymap3d.ned2geodetic(
             -self.origin_n[0],
