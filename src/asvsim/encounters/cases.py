@@ -44,7 +44,7 @@ EncounterType = Literal[
     "head-on", "overtaking-give-way", "overtaking-stand-on", "crossing-give-way", "crossing-stand-on"
 ]
 Behaviour = Literal["constant", "waypoints", "reactive"]
-WORLD_KINDS = ("open_water", "channel", "junction")
+WORLD_KINDS = ("open_water", "channel", "junction", "scenario")
 
 
 def wrap_pi(angle: float) -> float:
@@ -224,6 +224,8 @@ class WorldSpec:
             segment length and width (m), turns drawn in [-angle_deg, angle_deg] (deg), depth (m).
         branch_at: junction: centre-line point index (1..segments-1) where the branch crosses.
         branch_length_m: junction: total branch length across the channel, m.
+        scenario: kind "scenario": the world of this scenario file or bundled scenario name (a chart world,
+            a port, ...); the case's ships are placed in it by `asvsim.encounters.world.place_case`.
     """
 
     kind: str = "open_water"
@@ -236,10 +238,13 @@ class WorldSpec:
     depth_m: float = 10.0
     branch_at: int = 0
     branch_length_m: float = 0.0
+    scenario: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in WORLD_KINDS:
             raise ValueError(f"world.kind: must be one of {WORLD_KINDS}, got {self.kind!r}")
+        if not isinstance(self.scenario, str) or (self.kind == "scenario") != bool(self.scenario):
+            raise ValueError(f"world.scenario: a scenario file or name for kind 'scenario' only, got {self.scenario!r}")
         object.__setattr__(self, "margin_m", _finite(self.margin_m, "world.margin_m", lo=0.0, lo_open=True))
         object.__setattr__(self, "depth_m", _finite(self.depth_m, "world.depth_m", lo=0.0, lo_open=True))
         for key in ("seed", "segments", "branch_at"):
@@ -249,7 +254,7 @@ class WorldSpec:
             object.__setattr__(self, key, int(v))
         for key in ("segment_length_m", "width_m", "angle_deg", "branch_length_m"):
             object.__setattr__(self, key, _finite(getattr(self, key), f"world.{key}", lo=0.0))
-        if self.kind != "open_water":
+        if self.kind in ("channel", "junction"):
             if self.segments < 1:
                 raise ValueError(f"world.segments: a {self.kind} needs >= 1 segment, got {self.segments}")
             for key in ("segment_length_m", "width_m"):

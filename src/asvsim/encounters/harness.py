@@ -202,7 +202,7 @@ def _passed(own: ShipTrack, route: list[np.ndarray], leg: int, radius_m: float) 
 
 def _channel_rule9(case: EncounterCase) -> dict[str, Any]:
     """Rule 9 for a channel case: the monitor's centre line and half width (junctions: the main channel)."""
-    if case.world.kind == "open_water":
+    if case.world.kind not in ("channel", "junction"):
         return {}
     port, _branch = channel_geometry(case.world)
     return {"channel_centreline": np.asarray(port.centre_n, float), "channel_half_width_m": 0.5 * case.world.width_m}

@@ -53,6 +53,7 @@ def _scale_world(world: WorldSpec, lam: float) -> WorldSpec:
         kind=world.kind, margin_m=world.margin_m * lam, seed=world.seed, segments=world.segments,
         segment_length_m=world.segment_length_m * lam, width_m=world.width_m * lam, angle_deg=world.angle_deg,
         depth_m=world.depth_m * lam, branch_at=world.branch_at, branch_length_m=world.branch_length_m * lam,
+        scenario=world.scenario,
     )  # fmt: skip
 
 

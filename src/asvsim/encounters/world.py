@@ -9,19 +9,25 @@ channels, but no open sea; sea cases (trafficgen, Imazu, random) need kilometres
   length and width, turns in [-angle_deg, angle_deg], its seed) and, for a junction, the branch centre line.
 - `case_scene(case)`: the scene of any case: open water, the channel, or the channel with a straight
   branch of the channel's width crossing it at centre-line point `branch_at`, perpendicular to the
-  channel there (bisector of the joint); the quay wall rings the union of both, `width_m / 10` thick.
+  channel there (bisector of the joint); the quay wall rings the union of both, `width_m / 10` thick;
+  or, for kind "scenario", the world of a scenario file (a chart world, a port).
+- `place_case(case, scenario, at_n, rotate_deg)`: the case moved into a scenario's world: turned by
+  `rotate_deg` about the centre of its extent and that centre put at `at_n`; every start and the goal
+  must lie in the world's free water (else ValueError naming the ship).
 World NED, metres; depth metres (positive down).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 import shapely
 from shapely.geometry import LineString, Polygon
 
-from asvsim.encounters.cases import EncounterCase, WorldSpec
+from asvsim.encounters.cases import EncounterCase, ShipSpec, WorldSpec
 from asvsim.world.pcg import PortChannel, PortParams, generate_port
 from asvsim.world.scene import Scene, SceneObject, SemanticClass
 
@@ -83,11 +89,53 @@ def channel_geometry(world: WorldSpec) -> tuple[PortChannel, LineString | None]:
     return port, LineString([c - half * d, c + half * d])
 
 
+@lru_cache(maxsize=8)
+def scenario_scene(scenario: str) -> Scene:
+    """The world of a scenario file or bundled scenario name (built once per process)."""
+    from asvsim.sim.scenario import load_scenario
+
+    return load_scenario(scenario).scene
+
+
+def place_case(case: EncounterCase, scenario: str, at_n: tuple[float, float], rotate_deg: float = 0.0) -> EncounterCase:
+    """`case` in the world of `scenario` (see the module docstring); distances unchanged (scale first)."""
+    vals = [float(v) for v in (*at_n, rotate_deg)]
+    if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+        raise ValueError(f"at_n, rotate_deg: finite numbers, got {at_n!r}, {rotate_deg!r}")
+    scene = scenario_scene(str(scenario))
+    x0, y0, x1, y1 = case_extent_n(case)
+    centre = np.array([0.5 * (x0 + x1), 0.5 * (y0 + y1)])
+    a = math.radians(vals[2])
+    rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])  # NED: positive turns clockwise
+    at = np.array(vals[:2])
+
+    def move(p: tuple[float, float] | np.ndarray) -> tuple[float, float]:
+        q = rot @ (np.asarray(p, float) - centre) + at
+        return float(q[0]), float(q[1])
+
+    def moved(s: ShipSpec) -> ShipSpec:
+        x, y = move((s.x_n, s.y_n))
+        return replace(s, x_n=x, y_n=y, psi=s.psi + a, route_n=tuple(move(p) for p in s.route_n))
+
+    world = WorldSpec(kind="scenario", scenario=str(scenario))
+    placed = case.replace(own=moved(case.own), targets=tuple(moved(t) for t in case.targets),
+                          goal_n=move(case.goal_n), world=world)  # fmt: skip
+    water = scene.free_water(0.0)
+    points = [(s.name, (s.x_n, s.y_n)) for s in placed.ships] + [("goal", placed.goal_n)]
+    for name, p in points:
+        if not water.covers(shapely.Point(p)):
+            raise ValueError(f"--at: {name} at ({p[0]:.0f}, {p[1]:.0f}) m is not in the free water of {scenario}; "
+                             "choose another point or rotation, or a smaller ship (--vessel)")  # fmt: skip
+    return placed
+
+
 def case_scene(case: EncounterCase) -> Scene:
     """The world of `case` (see the module docstring)."""
     world = case.world
     if world.kind == "open_water":
         return open_water_scene(case)
+    if world.kind == "scenario":
+        return scenario_scene(world.scenario)
     port, branch = channel_geometry(world)
     if branch is None:
         return port.scene
