@@ -7,6 +7,21 @@ import json
 import sys
 
 
+def _placed(cases: list, world: str, at: str | None) -> list:
+    """The cases moved into the world of scenario `world` at `--at X,Y[,DEG]` (ValueError names the field)."""
+    from asvsim.encounters.world import place_case
+
+    if not at:
+        raise ValueError("--at: required with --world: X,Y or X,Y,DEG (where the case's centre goes, m / deg)")
+    try:
+        nums = [float(v) for v in at.split(",")]
+    except ValueError:
+        nums = []
+    if len(nums) not in (2, 3):
+        raise ValueError(f"--at: X,Y or X,Y,DEG in metres / degrees (where the case's centre goes), got {at!r}")
+    return [place_case(c, world, (nums[0], nums[1]), nums[2] if len(nums) == 3 else 0.0) for c in cases]
+
+
 def _run(args: argparse.Namespace) -> int:
     from asvsim.cli.outputs import check_output_file
 
@@ -20,6 +35,8 @@ def _run(args: argparse.Namespace) -> int:
     cases = [get_case(key, own_vessel=args.vessel)] if index else list(get_suite(suite))
     if not index and args.vessel:
         cases = [get_case(f"{suite}:{c.index}", own_vessel=args.vessel) for c in cases]
+    if args.world:
+        cases = _placed(cases, args.world, args.at)
     if len(cases) > 1 and (args.trajectory or args.plot):
         raise ValueError("--trajectory / --plot: name one case (SUITE:CASE)")
     from asvsim.viz.progress import progress_bar
@@ -89,6 +106,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="every target's behaviour (default: the case's); reactive: COLREG-abiding")
     run.add_argument("--ignore-share", type=float, default=0.0,
                      help="share of reactive targets that ignore the rules (seeded), [0, 1]")
+    run.add_argument("--world", default=None, metavar="SCENARIO",
+                     help="sail in this scenario's world (a chart world, a port) instead of the case's own")
+    run.add_argument("--at", default=None, metavar="X,Y[,DEG]",
+                     help="with --world: where the case's centre goes (world NED m) and its rotation (deg)")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object (last line)")
     run.add_argument("--trajectory", default=None, help="write t_s, ship, x_n, y_n, psi_rad rows to this CSV")
     run.add_argument("--plot", default=None, help="write a plot of the tracks with CPA markers (PNG)")

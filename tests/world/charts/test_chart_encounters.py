@@ -54,3 +54,18 @@ def test_a_placed_case_sails_in_the_chart_world(chart_toml):
     own = [(x, y) for _t, ship, x, y, _psi in res.trajectory if ship == "own"]
     assert own[0] == pytest.approx((placed.own.x_n, placed.own.y_n), abs=1e-6)
     assert not res.collision
+
+
+def test_cli_runs_a_case_in_a_chart_world(chart_toml, capsys):
+    import json
+
+    from asvsim.cli.main import main
+
+    assert main(["encounters", "run", "random:1", "--vessel", "milliampere", "--world", chart_toml,
+                 "--at", "0,100,0", "--json"]) == 0  # fmt: skip
+    out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
+    assert out["case"] == "random:1" and out["static_contact"] is None and not out["collision"]
+    for at, msg in (("0,-250", "not in the free water"), ("0", "X,Y or X,Y,DEG"), (None, "required with --world")):
+        args = ["encounters", "run", "random:1", "--vessel", "milliampere", "--world", chart_toml]
+        assert main(args + (["--at", at] if at else [])) == 2
+        assert msg in capsys.readouterr().err
