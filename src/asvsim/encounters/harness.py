@@ -52,6 +52,7 @@ from asvsim.planning.colav import PLANNERS, make_planner
 from asvsim.sim.npc import ship_records
 from asvsim.sim.scenario import VesselSpec
 from asvsim.sim.simulator import Simulator
+from asvsim.sim.types import CollisionInfo
 from asvsim.world.scene import SemanticClass
 from asvsim.world.traffic import Behaviour, TrafficObject
 
@@ -252,6 +253,7 @@ class EncounterEpisode:
         self.length = float(get_vessel(vessel).length_m)
         self.t_wall = time.perf_counter()
         self.sim = build_simulator(case, vessel, cfg, params)
+        self.core, self.world = self.sim.core, 0  # where the ships sail (`envs.encounter_vector` moves them)
         self.dyn = self.sim.core.vessel(0).dyn
         self.gains = default_gains(self.dyn.params, self.dyn.mode)
         self.layout = SteeringLayout.of(self.dyn.params, self.dyn.mode, self.gains)
@@ -293,10 +295,10 @@ class EncounterEpisode:
         return self._own, self._targets
 
     def _observe(self, force_monitor: bool = False) -> None:
-        recs = ship_records(self.sim.core, 0)
+        recs = ship_records(self.core, self.world)
         self._own = track_of(recs[OWN])
         self._targets = [track_of(recs[n]) for n in self.names]
-        t = self.sim.time_s
+        t = self.t_s = self.core.time_s(self.world)
         if (force_monitor or self.k % self.monitor_every == 0) and t > self._last_monitor_t:
             self.live = self.monitor.update(t, self._own, dict(zip(self.names, self._targets, strict=True)))
             self._last_monitor_t = t
@@ -321,17 +323,23 @@ class EncounterEpisode:
                                                             self.control_dt)  # fmt: skip
             self.sim.set_controls(OWN, thrust[0], angle[0])
             self.sim.step(self.steps_per_control)
-            self.k += 1
-            xy = self.sim.core.x[0, 0:2]
-            self.path_m += float(np.hypot(*(xy - self._last_xy)))
-            self._last_xy = xy.copy()
-            hit = self.sim.collision_info(OWN, clear=True)
-            if hit.has_collided:
-                if hit.semantic == SemanticClass.VESSEL:
-                    self.contact = True
-                elif self.static_contact is None:
-                    self.static_contact = f"{hit.object_name} at t = {hit.time_s:.1f} s"
-            self._observe(force_monitor=self.done)
+            self.after_control()
+
+    def after_control(self) -> None:
+        """Book-keeping after one control period was stepped: path, contacts (read and cleared), monitor."""
+        self.k += 1
+        s = self.core.slot(self.world, 0)
+        xy = self.core.x[s, 0:2]
+        self.path_m += float(np.hypot(*(xy - self._last_xy)))
+        self._last_xy = xy.copy()
+        hit = self.core.info[s]
+        self.core.info[s], self.core.hit[s] = CollisionInfo(), False
+        if hit.has_collided:
+            if hit.semantic == SemanticClass.VESSEL:
+                self.contact = True
+            elif self.static_contact is None:
+                self.static_contact = f"{hit.object_name} at t = {hit.time_s:.1f} s"
+        self._observe(force_monitor=self.done)
 
     def result(self, planner: str, seed: int) -> EncounterResult:
         """The run's result so far (the monitor's report, path, timing)."""
@@ -341,7 +349,7 @@ class EncounterEpisode:
             case=f"{self.case.suite}:{self.case.index}", planner=planner, seed=seed, own_vessel=self.vessel,
             collision=bool(rep["collision"] or self.contact), near_miss=bool(rep["near_miss"]),
             min_cpa_m=float(min_cpa), rule_scores=dict(rep["rule_scores"]),
-            mean_rule_score=float(rep["mean_rule_score"]), path_length_m=self.path_m, duration_s=self.sim.time_s,
+            mean_rule_score=float(rep["mean_rule_score"]), path_length_m=self.path_m, duration_s=self.t_s,
             reached_goal=self.reached, wall_s=time.perf_counter() - self.t_wall, report=rep,
             trajectory=self.trajectory, static_contact=self.static_contact,
         )  # fmt: skip

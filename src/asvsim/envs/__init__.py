@@ -19,8 +19,9 @@ asvsim/Encounter-v0                     own ship vs 1-3 targets from the COLREG 
     env = gym.make("asvsim/PortNavigation-v0")
     venv = gym.make_vec("asvsim/PortNavigation-v0", num_envs=64, vectorization_mode="vector_entry_point")
 
-`make_vec(..., vectorization_mode="vector_entry_point")` gives `PortNavigationVectorEnv`, the
-native batch (the world core with N worlds); "sync" / "async" wrap single environments as usual.
+`make_vec(..., vectorization_mode="vector_entry_point")` gives `PortNavigationVectorEnv` (for
+Encounter-v0 `EncounterVectorEnv`), the native batch (the world core with N worlds); "sync" /
+"async" wrap single environments as usual.
 """
 
 from __future__ import annotations
@@ -53,7 +54,8 @@ def register_envs() -> None:
     if SHIPSIM_ID not in gym.registry:
         gym.register(id=SHIPSIM_ID, entry_point="asvsim.envs.ship_sim:ShipSimEnv")
     if ENCOUNTER_ID not in gym.registry:
-        gym.register(id=ENCOUNTER_ID, entry_point="asvsim.envs.encounter:EncounterEnv")
+        gym.register(id=ENCOUNTER_ID, entry_point="asvsim.envs.encounter:EncounterEnv",
+                     vector_entry_point="asvsim.envs.encounter_vector:make_encounter_vector_env")
 
 
 register_envs()

@@ -645,7 +645,7 @@ class WorldCore:
             fuse = k > 1
             if self._has_guided:  # a chunk holds the guided ships' commands: it ends at their next control update
                 every = self.guided.every
-                k = min(k, every - int(self.steps.min()) % every) if self.n_worlds == 1 else 1
+                k = min(k, int((every - self.steps % every).min()))  # no world's control update inside it
                 fuse = k >= _MIN_GUIDED_CHUNK  # shorter: the screen costs more than single steps
             if not fuse or not self._chunkable.any():
                 for _ in range(k):

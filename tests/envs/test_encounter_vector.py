@@ -1,0 +1,81 @@
+"""`EncounterVectorEnv` (N worlds in one world core) sails the same episodes as N `EncounterEnv`s.
+
+Same seeds, same actions: observations, rewards, terminations and truncations agree step by step
+over several episodes per sub-env, the same-step autoreset and the finished episodes' results
+included (collisions, goals and time-outs all occur: the actions mix straight runs with turns).
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import asvsim.envs  # noqa: F401  (registers the ids)
+from asvsim.envs.encounter import EncounterEnv
+from asvsim.envs.encounter_vector import EncounterVectorEnv
+
+N_ENVS = 4
+EPISODES = 12
+
+
+def _actions(rng: np.random.Generator, n: int, k: int) -> np.ndarray:
+    """Random course offsets and speeds; every other stretch of 15 steps straight at full speed (collisions)."""
+    a = rng.uniform(-1.0, 1.0, (n, 2))
+    if (k // 15) % 2 == 1:
+        a[:, 0] = 0.0
+        a[:, 1] = 1.0
+    return a.astype(np.float32)
+
+
+@pytest.mark.slow
+def test_single_and_vector_encounter_envs_agree_over_episodes():
+    seed = 11
+    venv = EncounterVectorEnv(N_ENVS, suites=("imazu", "trafficgen"))
+    envs = [EncounterEnv(suites=("imazu", "trafficgen")) for _ in range(N_ENVS)]
+    ov, iv = venv.reset(seed=seed)
+    os_ = np.stack([e.reset(seed=seed + i)[0] for i, e in enumerate(envs)])
+    assert list(iv["case"]) == [e.key for e in envs]
+    np.testing.assert_allclose(ov, os_, rtol=1e-6, atol=1e-6)
+    rng = np.random.default_rng(3)
+    ends = np.zeros(N_ENVS, int)
+    outcomes: set[str] = set()
+    k = 0
+    while ends.min() < EPISODES // N_ENVS or ends.sum() < EPISODES:
+        a = _actions(rng, N_ENVS, k)
+        k += 1
+        ov, rv, tv, trv, iv = venv.step(a)
+        for i, env in enumerate(envs):
+            o, r, te, tr, info = env.step(a[i])
+            assert (te, tr) == (bool(tv[i]), bool(trv[i]))
+            assert r == pytest.approx(rv[i], rel=1e-9, abs=1e-9)
+            if te or tr:
+                ends[i] += 1
+                fin = iv["final_info"][i]
+                res, vres = info["result"], fin["result"]
+                for key in ("case", "collision", "near_miss", "reached_goal", "rule_scores"):
+                    assert res[key] == vres[key], key
+                for key in ("min_cpa_m", "path_length_m", "duration_s"):
+                    assert res[key] == pytest.approx(vres[key], rel=1e-9, abs=1e-6), key
+                outcomes.add("collision" if res["collision"] else "goal" if res["reached_goal"] else "time")
+                np.testing.assert_allclose(iv["final_obs"][i], o, rtol=1e-6, atol=1e-6)
+                o, _ = env.reset()
+                assert venv.run(i).key == env.key
+            np.testing.assert_allclose(ov[i], o, rtol=1e-6, atol=1e-6)
+    assert {"collision", "goal"} <= outcomes
+
+
+def test_make_vec_gives_the_batch_and_bad_input_is_named():
+    venv = gym.make_vec("asvsim/Encounter-v0", num_envs=2, vectorization_mode="vector_entry_point")
+    assert isinstance(venv.unwrapped, EncounterVectorEnv)
+    obs, info = venv.reset(seed=0, options={"case": ["imazu:1", "imazu:5"], "case_seed": 0})
+    assert obs.shape == (2, venv.single_observation_space.shape[0])
+    assert list(info["case"]) == ["imazu:1", "imazu:5"]
+    with pytest.raises(ValueError, match="actions"):
+        venv.step(np.zeros((3, 2), np.float32))
+    with pytest.raises(ValueError, match="action"):
+        venv.step(np.array([[np.nan, 0.0], [0.0, 0.0]]))
+    with pytest.raises(ValueError, match="own_vessel"):
+        EncounterVectorEnv(2, suites=("imazu", "channel"))
+    with pytest.raises(ValueError, match="num_envs"):
+        EncounterVectorEnv(0)
