@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import Any
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -12,6 +13,16 @@ def _run(args: argparse.Namespace) -> int:
 
     check_output_file(args.trajectory, "--trajectory")
     check_output_file(args.plot, "--plot")
+    if args.video:
+        from asvsim.cli.recording import parse_size
+        from asvsim.viz.video import check_fps, check_writable
+
+        for flag, check, value in (("--fps", check_fps, args.fps), ("--size", parse_size, args.size),
+                                   ("--video", check_writable, args.video)):  # fmt: skip
+            try:
+                check(value)
+            except ValueError as exc:
+                raise ValueError(exc.args[0] if str(exc).startswith(flag) else f"{flag}: {exc}") from None
     from asvsim.encounters.harness import run_case
     from asvsim.encounters.suites import get_case, get_suite
 
@@ -20,14 +31,20 @@ def _run(args: argparse.Namespace) -> int:
     cases = [get_case(key, own_vessel=args.vessel)] if index else list(get_suite(suite))
     if not index and args.vessel:
         cases = [get_case(f"{suite}:{c.index}", own_vessel=args.vessel) for c in cases]
-    if len(cases) > 1 and (args.trajectory or args.plot):
-        raise ValueError("--trajectory / --plot: name one case (SUITE:CASE)")
+    if len(cases) > 1 and (args.trajectory or args.plot or args.video):
+        raise ValueError("--trajectory / --plot / --video: name one case (SUITE:CASE)")
     from asvsim.viz.progress import progress_bar
 
     results = []
     with progress_bar(total=len(cases), desc="encounters", unit="case", quiet=args.quiet or args.json) as bar:
         for case in cases:
-            res = run_case(case, args.planner, args.seed, target_behaviour=args.targets, ignore_share=args.ignore_share)
+            video = _Video(args) if args.video else None
+            try:
+                res = run_case(case, args.planner, args.seed, target_behaviour=args.targets,
+                               ignore_share=args.ignore_share, observer=video)  # fmt: skip
+            finally:
+                if video is not None:
+                    video.close()
             results.append((case, res))
             bar.update(1)
     if args.trajectory:
@@ -47,6 +64,29 @@ def _run(args: argparse.Namespace) -> int:
             print(f"{s['case']:>14} {s['planner']:>6}: {verdict:9} min CPA {s['min_cpa_m']:9.1f} m, "
                   f"rule score {s['mean_rule_score']:.3f}, path {s['path_length_m']:.0f} m, {s['duration_s']:.0f} s")
     return 0
+
+
+class _Video:
+    """`--video`: an `EncounterVideo` opened on the first frame (the world is the episode's)."""
+
+    def __init__(self, args: argparse.Namespace) -> None:
+        self.args = args
+        self.video: Any = None
+
+    def __call__(self, ep: Any) -> None:
+        """Draw a frame of the episode (an `EncounterEpisode`)."""
+        if self.video is None:
+            from asvsim.cli.recording import parse_size
+            from asvsim.viz.encounter_video import EncounterVideo
+
+            self.video = EncounterVideo(ep.core.worlds[ep.world].scene, self.args.video, fps=self.args.fps,
+                                        size=parse_size(self.args.size), own_length_m=ep.length)  # fmt: skip
+        self.video.capture(ep)
+
+    def close(self) -> None:
+        """Finish the file (if a frame was drawn)."""
+        if self.video is not None:
+            self.video.close()
 
 
 def _bench(args: argparse.Namespace) -> int:
@@ -92,6 +132,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.add_argument("--json", action="store_true", help="print the result as one JSON object (last line)")
     run.add_argument("--trajectory", default=None, help="write t_s, ship, x_n, y_n, psi_rad rows to this CSV")
     run.add_argument("--plot", default=None, help="write a plot of the tracks with CPA markers (PNG)")
+    run.add_argument("--video", default=None, metavar="FILE.mp4",
+                     help="write an MP4 of the run: map with tracks and CPA markers, classification, rule scores")
+    run.add_argument("--fps", type=float, default=10.0, help="video frames per second (one frame per plan period)")
+    run.add_argument("--size", default="1280x720", metavar="WxH", help="video size in px (default 1280x720)")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=_run)
     bench = sub.add_parser("bench", help="every case x seed x planner; tables (CSV, JSON, Markdown) and plots")

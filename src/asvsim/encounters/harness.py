@@ -36,6 +36,7 @@ from __future__ import annotations
 import math
 import time
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -381,11 +382,13 @@ def run_case(
     keep_trajectory: bool = True,
     target_behaviour: Behaviour | None = None,
     ignore_share: float = 0.0,
+    observer: Callable[[EncounterEpisode], None] | None = None,
 ) -> EncounterResult:
     """Sail one case with a planner (one of `PLANNERS`); see the module docstring.
 
     `target_behaviour` (None: the case's) sets every target's behaviour; `ignore_share` is the share
-    of reactive targets that ignore the rules, drawn from the run's seed.
+    of reactive targets that ignore the rules, drawn from the run's seed. `observer(episode)` is
+    called at the start and after every plan period (e.g. to draw a video frame); it must not change it.
     """
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {', '.join(PLANNERS)}; got {planner!r}")
@@ -393,8 +396,12 @@ def run_case(
     ep = EncounterEpisode(case, vessel, cfg, params, keep_trajectory)
     colav = make_planner(planner, max(case.own.speed_mps, 0.1), params, min_steady_speed(vessel))
     plan_every = max(1, int(round(cfg.plan_period_s / ep.control_dt)))
+    if observer is not None:
+        observer(ep)
     while not ep.done:
         own, targets = ep.tracks()
         cmd = colav.plan(ep.sim.time_s, own, targets, ep.waypoint)
         ep.sail(cmd.course_rad, cmd.speed_mps, plan_every)
+        if observer is not None:
+            observer(ep)
     return ep.result(planner, seed)
