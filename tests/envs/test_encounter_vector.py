@@ -79,3 +79,22 @@ def test_make_vec_gives_the_batch_and_bad_input_is_named():
         EncounterVectorEnv(2, suites=("imazu", "channel"))
     with pytest.raises(ValueError, match="num_envs"):
         EncounterVectorEnv(0)
+
+
+def test_fused_guided_chunks_in_a_batch_equal_single_steps():
+    """The batch fuses the guided targets' steps between control updates (every world's clock is on
+    the control grid); one physics step at a time gives the same bytes."""
+    fused, single = EncounterVectorEnv(3), EncounterVectorEnv(3)
+    single.core.set_max_chunk(single.core.physics_dt)  # chunks of one step: no fusion
+    opts = {"case": ["imazu:1", "imazu:7", "trafficgen:4"], "case_seed": [0, 3, 5]}
+    a0, _ = fused.reset(seed=1, options=opts)
+    b0, _ = single.reset(seed=1, options=opts)
+    np.testing.assert_array_equal(a0, b0)
+    rng = np.random.default_rng(0)
+    for _ in range(40):
+        act = rng.uniform(-1.0, 1.0, (3, 2)).astype(np.float32)
+        a, ra, *_ = fused.step(act)
+        b, rb, *_ = single.step(act)
+        np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(ra, rb)
+    np.testing.assert_array_equal(fused.core.x, single.core.x)

@@ -222,6 +222,11 @@ class EncounterVectorEnv(VectorEnv):
         """Nothing to release."""
 
     # ------------------------------------------------------------------ inspection
+    @property
+    def core(self) -> WorldCore:
+        """The world core with the N worlds (for tests and tools)."""
+        return self._core
+
     def run(self, i: int) -> EncounterRun:
         """Sub-environment i's episode (for tests and tools)."""
         return self._all()[i]
