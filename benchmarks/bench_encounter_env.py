@@ -6,8 +6,9 @@ The configurations (one env; the vector env at each size) take turns of T second
 S seconds, so they share the machine's load; the JSON printed holds per configuration env-steps per
 wall-clock second and per CPU second of this process (the steadier figure on a shared machine) and the
 vector/single ratios; also the largest batch stepping one physics step at a time (`_unfused`: the world
-core before it fused guided ships' chunks for B > 1). An env step: one plan period, 5 control periods of the Mariner, 50 physics steps;
-episodes autoreset; random actions from a seeded generator; the default suites trafficgen + imazu.
+core before it fused guided ships' chunks for B > 1). An env step: one plan period, 5 control periods of
+the Mariner, 50 physics steps; episodes autoreset; random actions from a seeded generator; the default
+suites trafficgen + imazu.
 """
 
 from __future__ import annotations
