@@ -109,3 +109,16 @@ def test_encounter_video_frames_carry_the_hud_and_the_detail_map(tmp_path: Path)
     assert np.mean(np.all(hud == palette.PANEL, axis=1)) > 0.5 and np.any(hud.max(axis=1) > 200)
     with pytest.raises(ValueError, match="width"):
         EncounterVideo(case_scene(case), tmp_path / "bad.mp4", size=(641, 360))
+
+
+def test_cli_video_options_are_checked_before_the_run(tmp_path: Path):
+    for args, msg in ((["--fps", "0"], "--fps"), (["--size", "641x360"], "--size"),
+                      (["--size", "big"], "--size"), ([], "--video")):  # fmt: skip
+        video = str(tmp_path) if msg == "--video" else str(tmp_path / "v.mp4")  # a folder is no video file
+        out = subprocess.run([sys.executable, "-m", "asvsim.cli.main", "encounters", "run", "imazu:1", "--planner",
+                              "none", "--video", video, *args], capture_output=True, text=True, timeout=120)
+        assert out.returncode == 2 and msg in out.stderr, out.stderr
+        assert not (tmp_path / "v.mp4").exists()
+    out = subprocess.run([sys.executable, "-m", "asvsim.cli.main", "encounters", "run", "imazu", "--video",
+                          str(tmp_path / "v.mp4")], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 2 and "name one case" in out.stderr

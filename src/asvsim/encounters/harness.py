@@ -244,6 +244,9 @@ class EncounterEpisode:
         own, targets = ep.tracks()                 # ShipTracks now
         ep.sail(command, n_controls)               # hold a ColavCommand for n control periods
         ep.done, ep.reached, ep.result(planner, seed)
+
+    The ships sail in world `ep.world` of `ep.core` (its own Simulator's core, world 0);
+    `envs.encounter_vector` moves them into a batch, steps it and calls `ep.after_control()`.
     """
 
     def __init__(self, case: EncounterCase, vessel: str, cfg: EncounterRunConfig,
