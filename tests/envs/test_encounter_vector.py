@@ -98,3 +98,27 @@ def test_fused_guided_chunks_in_a_batch_equal_single_steps():
         np.testing.assert_array_equal(a, b)
         np.testing.assert_array_equal(ra, rb)
     np.testing.assert_array_equal(fused.core.x, single.core.x)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kwargs", [{"suites": ("channel",)},
+                                    {"suites": ("imazu", "random"), "target_behaviour": "reactive",
+                                     "ignore_share": 0.3}])  # fmt: skip
+def test_channels_and_reactive_targets_agree_too(kwargs):
+    """The MilliAmpere in the channel suite (quays, Rule 9) and COLREG-reactive targets (policies that
+    read the other ships of their world)."""
+    n = 3
+    venv = EncounterVectorEnv(n, **kwargs)
+    envs = [EncounterEnv(**kwargs) for _ in range(n)]
+    ov, _ = venv.reset(seed=4)
+    np.testing.assert_array_equal(ov, np.stack([e.reset(seed=4 + i)[0] for i, e in enumerate(envs)]))
+    rng = np.random.default_rng(1)
+    for _ in range(80):
+        a = rng.uniform(-1.0, 1.0, (n, 2)).astype(np.float32)
+        ov, rv, tv, trv, _ = venv.step(a)
+        for i, env in enumerate(envs):
+            o, r, te, tr, _ = env.step(a[i])
+            assert (te, tr, r) == (tv[i], trv[i], rv[i])
+            if te or tr:
+                o, _ = env.reset()
+            np.testing.assert_array_equal(ov[i], o)
