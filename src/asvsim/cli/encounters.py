@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -21,8 +20,9 @@ def _run(args: argparse.Namespace) -> int:
                                    ("--video", check_writable, args.video)):  # fmt: skip
             try:
                 check(value)
-            except ValueError as exc:
-                raise ValueError(exc.args[0] if str(exc).startswith(flag) else f"{flag}: {exc}") from None
+            except ValueError as exc:  # the message names the option (once)
+                msg = str(exc)
+                raise ValueError(msg if msg.startswith(flag) else f"{flag}: {msg}") from None
     from asvsim.encounters.harness import run_case
     from asvsim.encounters.suites import get_case, get_suite
 
@@ -38,7 +38,12 @@ def _run(args: argparse.Namespace) -> int:
     results = []
     with progress_bar(total=len(cases), desc="encounters", unit="case", quiet=args.quiet or args.json) as bar:
         for case in cases:
-            video = _Video(args) if args.video else None
+            video = None
+            if args.video:
+                from asvsim.cli.recording import parse_size
+                from asvsim.viz.encounter_video import EncounterVideoObserver
+
+                video = EncounterVideoObserver(args.video, fps=args.fps, size=parse_size(args.size))
             try:
                 res = run_case(case, args.planner, args.seed, target_behaviour=args.targets,
                                ignore_share=args.ignore_share, observer=video)  # fmt: skip
@@ -64,29 +69,6 @@ def _run(args: argparse.Namespace) -> int:
             print(f"{s['case']:>14} {s['planner']:>6}: {verdict:9} min CPA {s['min_cpa_m']:9.1f} m, "
                   f"rule score {s['mean_rule_score']:.3f}, path {s['path_length_m']:.0f} m, {s['duration_s']:.0f} s")
     return 0
-
-
-class _Video:
-    """`--video`: an `EncounterVideo` opened on the first frame (the world is the episode's)."""
-
-    def __init__(self, args: argparse.Namespace) -> None:
-        self.args = args
-        self.video: Any = None
-
-    def __call__(self, ep: Any) -> None:
-        """Draw a frame of the episode (an `EncounterEpisode`)."""
-        if self.video is None:
-            from asvsim.cli.recording import parse_size
-            from asvsim.viz.encounter_video import EncounterVideo
-
-            self.video = EncounterVideo(ep.core.worlds[ep.world].scene, self.args.video, fps=self.args.fps,
-                                        size=parse_size(self.args.size), own_length_m=ep.length)  # fmt: skip
-        self.video.capture(ep)
-
-    def close(self) -> None:
-        """Finish the file (if a frame was drawn)."""
-        if self.video is not None:
-            self.video.close()
 
 
 def _bench(args: argparse.Namespace) -> int:

@@ -15,6 +15,7 @@ minutes. Each W x H frame:
   classified it), range, CPA and TCPA, and the rule scores of the monitor's report so far.
   Narrower pictures carry the HUD in the map's corner.
 
+`EncounterVideoObserver(path)` is the observer of `encounters.harness.run_case` that writes one.
 The episode is read through `EncounterView` (what `asvsim.encounters.harness.EncounterEpisode`
 has), never changed. Frames: world NED (x north, y east), metres; headings clockwise from north, rad.
 """
@@ -54,6 +55,7 @@ class EncounterView(Protocol):
     live: dict[str, Any]
     route: list[np.ndarray]
     monitor: Any  # `asvsim.colreg.RuleMonitor` (its `report()`)
+    length: float  # the own ship's length, m
 
     def tracks(self) -> tuple[Any, list[Any]]:
         """Own ship and targets as `ShipTrack`s."""
@@ -232,3 +234,26 @@ class EncounterVideo:
     def close(self) -> None:
         """Finish the file."""
         self.writer.close()
+
+
+class EncounterVideoObserver:
+    """`run_case(..., observer=EncounterVideoObserver(path))`: an `EncounterVideo` of the run.
+
+    The video opens on the first frame, in the episode's world; `close()` finishes the file.
+    """
+
+    def __init__(self, path: str | os.PathLike, *, fps: float = 10.0, size: tuple[int, int] = (1280, 720)) -> None:
+        self.path, self.fps, self.size = path, fps, size
+        self.video: EncounterVideo | None = None
+
+    def __call__(self, ep: EncounterView) -> None:
+        """Draw a frame of the episode now."""
+        if self.video is None:
+            self.video = EncounterVideo(ep.core.worlds[ep.world].scene, self.path, fps=self.fps, size=self.size,
+                                        own_length_m=float(ep.length))  # fmt: skip
+        self.video.capture(ep)
+
+    def close(self) -> None:
+        """Finish the file (if a frame was drawn)."""
+        if self.video is not None:
+            self.video.close()
