@@ -75,8 +75,11 @@ def _run(args: argparse.Namespace) -> int:
         write_trajectory(results[0][1], args.trajectory)
     if args.plot:
         from asvsim.encounters.output import plot_run
+        from asvsim.encounters.world import case_scene
 
-        plot_run(results[0][1], args.plot, results[0][0].goal_n)
+        case0 = results[0][0]
+        world = None if case0.world.kind == "open_water" else case_scene(case0)
+        plot_run(results[0][1], args.plot, case0.goal_n, world)
     summaries = [r.summary() for _, r in results]
     if args.json:
         print(json.dumps(summaries[0] if len(summaries) == 1 else {"runs": summaries}))

@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 from collections import defaultdict
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -38,8 +39,32 @@ def tracks(result: EncounterResult) -> dict[str, np.ndarray]:
     return {k: np.array(v) for k, v in by.items()}
 
 
-def plot_run(result: EncounterResult, path: str | Path, goal_n: tuple[float, float] | None = None) -> Path:
-    """Tracks and CPA markers of `result` to an image file (PNG/SVG/PDF by suffix)."""
+def _draw_world(ax: Any, scene: Any, view: tuple[float, float, float, float]) -> None:
+    """The scene's static objects (land, quays, buoys) in grey, clipped to `view` = (x0, y0, x1, y1) (m)."""
+    import shapely
+
+    box = shapely.box(*view)
+    for obj in scene.objects:
+        if not obj.static or len(obj.footprint_n) < 3:
+            continue
+        shape = obj.polygon().intersection(box)
+        for part in getattr(shape, "geoms", [shape]):
+            if part.is_empty or part.geom_type != "Polygon":
+                continue
+            xy = np.asarray(part.exterior.coords)
+            ax.fill(xy[:, 1], xy[:, 0], color="0.6", lw=0, zorder=0)
+            for hole in part.interiors:  # water inside a quay ring or a shore
+                h = np.asarray(hole.coords)
+                ax.fill(h[:, 1], h[:, 0], color="white", lw=0, zorder=0)
+
+
+def plot_run(
+    result: EncounterResult, path: str | Path, goal_n: tuple[float, float] | None = None, scene: Any = None
+) -> Path:
+    """Tracks and CPA markers of `result` to an image file (PNG/SVG/PDF by suffix).
+
+    `scene`: the case's world (`case_scene`), whose static objects are drawn around the tracks.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -67,6 +92,13 @@ def plot_run(result: EncounterResult, path: str | Path, goal_n: tuple[float, flo
                     textcoords="offset points")  # fmt: skip
     if goal_n is not None:
         ax.plot(goal_n[1], goal_n[0], "*", color="tab:blue", ms=14, label="goal")
+    if scene is not None:
+        allp = np.concatenate([v[:, 1:3] for v in tr.values()] + ([np.array([goal_n])] if goal_n else []))
+        lo, hi = allp.min(axis=0), allp.max(axis=0)
+        pad = 0.15 * float(max(hi - lo)) + 10.0
+        _draw_world(ax, scene, (lo[0] - pad, lo[1] - pad, hi[0] + pad, hi[1] + pad))
+        ax.set_xlim(lo[1] - pad, hi[1] + pad)
+        ax.set_ylim(lo[0] - pad, hi[0] + pad)
     verdict = "COLLISION" if result.collision else ("near miss" if result.near_miss else "clear")
     ax.set_title(f"{result.case} — {result.planner}, seed {result.seed}: {verdict}, "
                  f"rule score {result.mean_rule_score:.2f}")  # fmt: skip

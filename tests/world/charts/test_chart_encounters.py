@@ -56,15 +56,21 @@ def test_a_placed_case_sails_in_the_chart_world(chart_toml):
     assert not res.collision
 
 
-def test_cli_runs_a_case_in_a_chart_world(chart_toml, capsys):
+def test_cli_runs_a_case_in_a_chart_world(chart_toml, capsys, tmp_path):
     import json
+
+    import imageio.v3 as iio
 
     from asvsim.cli.main import main
 
+    plot = tmp_path / "run.png"
     assert main(["encounters", "run", "random:1", "--vessel", "milliampere", "--world", chart_toml,
-                 "--at", "0,100,0", "--json"]) == 0  # fmt: skip
+                 "--at", "0,-40,0", "--json", "--plot", str(plot)]) == 0  # fmt: skip
     out = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert out["case"] == "random:1" and out["static_contact"] is None and not out["collision"]
+    # the plot draws the chart's quay (grey 0.6) beside the tracks
+    img = iio.imread(plot)[..., :3].astype(int)
+    assert (np.abs(img - 153).max(axis=-1) <= 2).sum() > 500
     for at, msg in (("0,-250", "not in the free water"), ("0", "X,Y or X,Y,DEG"), (None, "required with --world")):
         args = ["encounters", "run", "random:1", "--vessel", "milliampere", "--world", chart_toml]
         assert main(args + (["--at", at] if at else [])) == 2
