@@ -4,7 +4,10 @@ LiDAR rays/s and camera frames/s in the chart world against the port world (same
 The cells are synthetic, written by GDAL's S-57 writer (`asvsim.world.charts.s57write`) from a seeded
 generator: depth tiles with subdivided edges, noisy islands, buildings on them, buoys, quays and soundings.
 
-    PYTHONPATH=src python benchmarks/bench_charts.py [--quick]
+    PYTHONPATH=src python benchmarks/bench_charts.py [--quick] [--camera-only]
+
+The camera section renders the same view with the renderer unculled (as before issue 16's culling),
+with exact culling only, and with the default (culling + level of detail), interleaved in rounds.
 """
 
 from __future__ import annotations
@@ -17,62 +20,14 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pymap3d
 
 from asvsim.world.charts import ChartOptions, build_chart_world, load_chart_world
-from asvsim.world.charts.s57write import S57CellWriter
-
-LAT0, LON0 = 53.55, 9.95
-
-
-def _ll(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    lat, lon, _ = pymap3d.ned2geodetic(x, y, 0.0, LAT0, LON0, 0.0)
-    return np.c_[np.asarray(lon), np.asarray(lat)]
+from asvsim.world.charts.s57write import synthetic_cell
 
 
 def write_cell(path: Path, half_m: float, tiles: int, islands: int, buoys: int, soundings: int, seed: int) -> Path:
-    """A synthetic cell over [-half_m, half_m]^2 (metres around LAT0, LON0)."""
-    rng = np.random.default_rng(seed)
-    step = 2 * half_m / tiles
-    sub = 40
-    with S57CellWriter(path, scale=12000 if half_m > 2000 else 4000) as w:
-        corners = np.array([-half_m, -half_m, half_m, half_m])
-        w.add_area("M_NSYS", _ll(corners, np.roll(corners, -1)),
-                   MARSYS=1)  # fmt: skip
-        for i in range(tiles):
-            for j in range(tiles):
-                x0, y0 = -half_m + i * step, -half_m + j * step
-                t = np.linspace(0.0, 1.0, sub, endpoint=False)
-                xs = np.r_[x0 + step * t, np.full(sub, x0 + step), x0 + step - step * t, np.full(sub, x0)]
-                ys = np.r_[np.full(sub, y0), y0 + step * t, np.full(sub, y0 + step), y0 + step - step * t]
-                d1 = float(rng.uniform(2.0, 25.0))
-                w.add_area("DEPARE", _ll(xs, ys), DRVAL1=round(d1, 1), DRVAL2=round(d1 + 5.0, 1))
-        centres = rng.uniform(-0.9 * half_m, 0.9 * half_m, (islands, 2))
-        for k, (cx, cy) in enumerate(centres):
-            r0 = float(rng.uniform(0.01, 0.03) * half_m)
-            a = np.linspace(0, 2 * math.pi, 300, endpoint=False)
-            r = r0 * (1.0 + 0.15 * np.sin(3 * a + k) + 0.05 * rng.standard_normal(len(a)))
-            w.add_area("LNDARE", _ll(cx + r * np.cos(a), cy + r * np.sin(a)), OBJNAM=f"Island {k}")
-            for _ in range(3):
-                bx, by = cx + rng.uniform(-0.4, 0.4) * r0, cy + rng.uniform(-0.4, 0.4) * r0
-                s = float(rng.uniform(5.0, 15.0))
-                w.add_area("BUISGL", _ll(np.array([bx, bx, bx + s, bx + s]), np.array([by, by + s, by + s, by])),
-                           HEIGHT=round(float(rng.uniform(5, 30)), 1))  # fmt: skip
-            w.add_line("SLCONS", _ll(np.array([cx + r0 * 1.1, cx + r0 * 1.6]), np.array([cy, cy])), CATSLC=4)
-        pts = rng.uniform(-half_m, half_m, (buoys, 2))
-        for k, (x, y) in enumerate(pts):
-            side = int(rng.integers(1, 3))
-            lon, lat = _ll(np.array([x]), np.array([y]))[0]
-            colour = ["3" if side == 1 else "4"]
-            w.add_point("BOYLAT", (lon, lat), BOYSHP=int(rng.integers(1, 6)), CATLAM=side, COLOUR=colour,
-                        OBJNAM=f"B{k}")  # fmt: skip
-        per = 1000
-        for k in range(0, soundings, per):
-            n = min(per, soundings - k)
-            xy = rng.uniform(-half_m, half_m, (n, 2))
-            ll = _ll(xy[:, 0], xy[:, 1])
-            w.add_soundings(np.c_[ll, rng.uniform(3.0, 30.0, n).round(1)])
-    return path
+    """A synthetic cell over [-half_m, half_m]^2 (see `asvsim.world.charts.s57write.synthetic_cell`)."""
+    return synthetic_cell(path, half_m, tiles, islands, buoys, soundings, seed)
 
 
 def lidar_rays_per_s(scene, rep: int) -> float:
@@ -96,22 +51,68 @@ def lidar_rays_per_s(scene, rep: int) -> float:
     return len(o) / float(np.median(ts))
 
 
-def camera_fps(scene, rep: int) -> float:
-    """Median frames/s of the 256 x 144 front camera (colour + depth + segmentation) at the world origin."""
-    from asvsim.sensors.camera.sensor import CameraRig
+#: Camera renderer variants: the renderer before culling, exact culling only, and the default
+#: (exact culling + level of detail at `DEFAULT_LOD_PX`).
+CAMERA_VARIANTS = ("unculled", "culled_exact", "default")
 
-    rig = CameraRig(scene.static_mesh(), scene.objects)
+
+def camera_fps(scenes: dict, rounds: int, frames: int) -> dict:
+    """Frames/s of the 256 x 144 front camera (colour + depth + segmentation) at the world origin.
+
+    Every round renders `frames` frames with each (world, variant) in turn (interleaved, so the load
+    of other processes falls on all alike) and keeps the median frame time per round. Returns per
+    (world, variant) the fps of every round and the static triangles drawn, and per variant the
+    ratio port / chart of every round.
+    """
+    from asvsim.sensors.camera.render import DEFAULT_LOD_PX, Renderer
+    from asvsim.sensors.camera.sensor import SEG_SKY, SEG_WATER, CameraRig, mesh_ids_albedo
+
+    settings = {"unculled": {"cull": False, "lod_px": None}, "culled_exact": {"cull": True, "lod_px": None},
+                "default": {"cull": True, "lod_px": DEFAULT_LOD_PX}}  # fmt: skip
     eta = np.array([1.0, 1.0, 0.3])
-    rig.capture("front_center", eta)
-    ts = []
-    for k in range(rep):
-        t = time.perf_counter()
-        rig.capture("front_center", eta, time_s=0.1 * k)
-        ts.append(time.perf_counter() - t)
-    return 1.0 / float(np.median(ts))
+    jobs = []
+    for world, scene in scenes.items():
+        mesh = scene.static_mesh()
+        rig = CameraRig(mesh, scene.objects)
+        view = rig.view("front_center", eta)
+        ids, albedo = mesh_ids_albedo(mesh, scene.objects)
+        for variant in CAMERA_VARIANTS:
+            r = Renderer(view.width, view.height, origin_n=rig.origin_n, **settings[variant])
+            r.set_static(mesh, ids, albedo, objects=scene.objects)
+            r.render(view, light=rig.lighting, water_id=SEG_WATER, sky_id=SEG_SKY)
+            jobs.append((world, variant, r, view, rig.lighting))
+    fps: dict[str, list[float]] = {f"{w}/{v}": [] for w, v, *_ in jobs}
+    tris: dict[str, int] = {}
+    for _ in range(rounds):
+        for world, variant, r, view, light in jobs:
+            ts = []
+            for k in range(frames):
+                t = time.perf_counter()
+                r.render(view, light=light, time_s=0.1 * k, water_id=SEG_WATER, sky_id=SEG_SKY)
+                ts.append(time.perf_counter() - t)
+            fps[f"{world}/{variant}"].append(round(1.0 / float(np.median(ts)), 1))
+            tris[f"{world}/{variant}"] = r.last_drawn_triangles
+    for *_, r, _v, _l in jobs:
+        r.release()
+    worlds = list(scenes)
+    out: dict = {"fps": fps, "triangles_drawn": tris}
+    if len(worlds) == 2:
+        a, b = worlds
+        out["ratio_port_over_chart"] = {
+            v: [round(p / c, 2) for p, c in zip(fps[f"{a}/{v}"], fps[f"{b}/{v}"], strict=True)] for v in CAMERA_VARIANTS
+        }
+        out["speedup_chart_over_unculled"] = {
+            v: [round(n / o, 2) for n, o in zip(fps[f"{b}/{v}"], fps[f"{b}/unculled"], strict=True)]
+            for v in CAMERA_VARIANTS[1:]
+        }  # fmt: skip
+    return out
 
 
-def main(quick: bool = False) -> dict:
+def _range(xs: list[float]) -> list[float]:
+    return [min(xs), max(xs)]
+
+
+def main(quick: bool = False, camera_only: bool = False) -> dict:
     from asvsim.world.environments import load_world
 
     out: dict = {}
@@ -120,7 +121,7 @@ def main(quick: bool = False) -> dict:
             "harbour": write_cell(Path(tmp) / "SYNHARB1.000", 750.0, 6, 12, 150, 5_000, 1),
             "approach": write_cell(Path(tmp) / "SYNAPPR1.000", 4000.0, 14, 120, 2500, 150_000, 2),
         }
-        for key, cell in cells.items():
+        for key, cell in ({} if camera_only else cells).items():
             t = time.perf_counter()
             world = build_chart_world([cell], ChartOptions())
             build_s = time.perf_counter() - t
@@ -146,17 +147,23 @@ def main(quick: bool = False) -> dict:
         rep = 3 if quick else 7
         approach = load_chart_world([cells["approach"]], ChartOptions(), cache_dir=Path(tmp) / "cache")[0].scene
         port = load_world("port")
-        out["lidar_rays_per_s_port"] = round(lidar_rays_per_s(port, rep))
-        out["lidar_rays_per_s_approach"] = round(lidar_rays_per_s(approach, rep))
-        out["lidar_ratio_port_over_chart"] = round(out["lidar_rays_per_s_port"] / out["lidar_rays_per_s_approach"], 2)
+        if camera_only:
+            rep = 7  # the camera section below only
+        else:
+            out["lidar_rays_per_s_port"] = round(lidar_rays_per_s(port, rep))
+            out["lidar_rays_per_s_approach"] = round(lidar_rays_per_s(approach, rep))
+            lidar_ratio = out["lidar_rays_per_s_port"] / out["lidar_rays_per_s_approach"]
+            out["lidar_ratio_port_over_chart"] = round(lidar_ratio, 2)
         try:
-            out["camera_fps_port"] = round(camera_fps(port, 3 * rep), 1)
-            out["camera_fps_approach"] = round(camera_fps(approach, 3 * rep), 1)
-            out["camera_ratio_port_over_chart"] = round(out["camera_fps_port"] / out["camera_fps_approach"], 2)
+            cam = camera_fps({"port": port, "approach": approach}, rounds=min(rep, 7), frames=15)
+            out["camera"] = cam
+            out["camera_fps_range"] = {k: _range(v) for k, v in cam["fps"].items()}
+            out["camera_ratio_port_over_chart_range"] = {k: _range(v) for k, v in cam["ratio_port_over_chart"].items()}
+            out["camera_speedup_range"] = {k: _range(v) for k, v in cam["speedup_chart_over_unculled"].items()}
         except Exception as exc:  # no EGL context on this machine
             out["camera"] = f"not measured: {exc}"
     return out
 
 
 if __name__ == "__main__":
-    print(json.dumps(main("--quick" in sys.argv), indent=1))
+    print(json.dumps(main("--quick" in sys.argv, "--camera-only" in sys.argv), indent=1))

@@ -24,16 +24,19 @@ pixels; the FOV is horizontal, as AirSim's FOV_Degrees). Images are returned top
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from asvsim.sensors.camera.culling import DrawList, StaticIndex, lod_levels
 from asvsim.world.scene import TriangleMesh
 
 if TYPE_CHECKING:
     import moderngl
+
+    from asvsim.world.scene import SceneObject
 
 
 def _rgb(values: Iterable[float]) -> tuple[float, float, float]:
@@ -207,6 +210,10 @@ void main() {
 )
 
 
+#: Default level-of-detail budget of `Renderer` (pixels): outline errors at most this on screen.
+DEFAULT_LOD_PX: float | None = 0.5
+
+
 class RenderUnavailable(RuntimeError):
     """No OpenGL context could be made on this machine (EGL/Mesa runtime missing)."""
 
@@ -345,6 +352,13 @@ class Renderer:
         cull_back_faces: skip triangles seen from behind (meshes have outward normals), so a camera
             inside a closed solid (its own hull) sees out of it, as a game engine's camera does and
             as the LiDAR's ray caster skips exits; False draws both sides.
+        cull: draw only the chunks of the static mesh that can reach the image (view frustum, far
+            distance, horizontal caps facing away): the image is the same bit for bit
+            (`asvsim.sensors.camera.culling`); False draws every static triangle every frame.
+        lod_px: with `cull`, draw objects the static mesh was given with (`set_static(objects=)`)
+            at a coarser level of detail where its outline error projects to at most this many
+            pixels, and drop objects whose box projects to at most this many; None: full detail
+            only. Changes pixels within that distance of silhouettes (see the culling module).
     """
 
     def __init__(
@@ -354,8 +368,19 @@ class Renderer:
         origin_n: np.ndarray | None = None,
         backend: str | None = "egl",
         cull_back_faces: bool = True,
+        cull: bool = True,
+        lod_px: float | None = DEFAULT_LOD_PX,
     ) -> None:
         import moderngl
+
+        if lod_px is not None and not (isinstance(lod_px, float | int) and math.isfinite(lod_px) and lod_px > 0):
+            raise ValueError(f"lod_px must be None or a number of pixels > 0, got {lod_px!r}")
+        self.cull = bool(cull)
+        self.lod_px = None if lod_px is None else float(lod_px)
+        self._index: StaticIndex | None = None
+        self._ibo: moderngl.Buffer | None = None
+        self._ibo_vao: moderngl.VertexArray | None = None
+        self.last_drawn_triangles = 0
 
         for name, val in (("width", width), ("height", height)):
             if not isinstance(val, int | np.integer) or not 1 <= int(val) <= 8192:
@@ -413,22 +438,74 @@ class Renderer:
             self._mesh_prog, [(vbo, "3f 3f 1i 3f", "in_pos", "in_normal", "in_id", "in_albedo")]
         )
 
-    def set_static(self, mesh: TriangleMesh, ids: np.ndarray, albedo: np.ndarray) -> None:
+    def set_static(
+        self,
+        mesh: TriangleMesh,
+        ids: np.ndarray,
+        albedo: np.ndarray,
+        objects: Sequence[SceneObject] | None = None,
+    ) -> None:
         """Upload the static geometry (drawn every frame until replaced).
 
         Args:
             mesh: triangles in world NED.
             ids: (T,) int32 segmentation id per triangle.
             albedo: (T, 3) linear RGB in [0, 1] per triangle.
+            objects: the objects `mesh.object_index` indexes (`Scene.objects` for
+                `Scene.static_mesh()`): their extruded footprints get coarser levels of detail
+                (used with `lod_px`); None: no levels of detail.
         """
+        for res in (self._ibo_vao, self._ibo):
+            if res is not None:
+                res.release()
+        self._ibo_vao = self._ibo = None
+        self._index = None
         if self._static is not None:
             self._static[1].release()
             self._static[0].release()
             self._static = None
         if len(mesh.triangles) == 0:
             return
-        vbo = self.ctx.buffer(_soup(mesh, ids, albedo, self.origin_n))
-        self._static = (vbo, self._vao(vbo), 3 * len(mesh.triangles))
+        ids = np.asarray(ids, dtype=np.int32)
+        albedo = np.asarray(albedo, dtype=np.float32).reshape(-1, 3)
+        n_base = len(mesh.triangles)
+        data = _soup(mesh, ids, albedo, self.origin_n)
+        n_all = n_base
+        if self.cull:
+            tri = np.asarray(mesh.triangles, dtype=np.int64)
+            verts = np.asarray(mesh.vertices_n, dtype=np.float64)
+            oi = np.asarray(mesh.object_index, dtype=np.int64)
+            level = np.zeros(n_base, dtype=np.int64)
+            tolerance = None
+            if objects is not None and self.lod_px is not None:
+                lod, lod_level, tolerance = lod_levels(mesh, objects)
+                if len(lod.mesh.triangles):
+                    src = lod.source_triangle
+                    data += _soup(lod.mesh, ids[src], albedo[src], self.origin_n)
+                    tri = np.concatenate([tri, np.asarray(lod.mesh.triangles, dtype=np.int64) + len(verts)])
+                    verts = np.concatenate([verts, np.asarray(lod.mesh.vertices_n, dtype=np.float64)])
+                    oi = np.concatenate([oi, np.asarray(lod.mesh.object_index, dtype=np.int64)])
+                    level = np.concatenate([level, lod_level])
+                    n_all += len(lod.mesh.triangles)
+                else:
+                    tolerance = None
+            self._index = StaticIndex(verts, tri, oi, level, tolerance)
+        vbo = self.ctx.buffer(data)
+        self._static = (vbo, self._vao(vbo), 3 * n_base)
+        if self.cull:
+            self._ibo = self.ctx.buffer(reserve=max(4, 12 * n_all))
+            self._ibo_vao = self.ctx.vertex_array(
+                self._mesh_prog,
+                [(vbo, "3f 3f 1i 3f", "in_pos", "in_normal", "in_id", "in_albedo")],
+                index_buffer=self._ibo,
+                index_element_size=4,
+            )
+
+    def static_draw_list(self, view: View) -> DrawList | None:
+        """The static triangles `render(view)` draws (None: every one, culling is off)."""
+        if self._index is None:
+            return None
+        return self._index.select(view, self.cull_back_faces, self.lod_px)
 
     def _set_uniforms(self, view: View, light: Lighting, time_s: float, water_id: int, sky_id: int) -> None:
         r = np.asarray(view.rotation_nc, dtype=np.float64)
@@ -522,7 +599,15 @@ class Renderer:
             ctx.cull_face = "back"
             ctx.enable(moderngl.CULL_FACE)
         if self._static is not None:
-            self._static[1].render(moderngl.TRIANGLES, vertices=self._static[2])
+            if self._index is not None and self._ibo is not None and self._ibo_vao is not None:
+                idx = self._index.select(view, self.cull_back_faces, self.lod_px).vertex_indices()
+                self.last_drawn_triangles = len(idx) // 3
+                if len(idx):
+                    self._ibo.write(idx.tobytes())
+                    self._ibo_vao.render(moderngl.TRIANGLES, vertices=len(idx))
+            else:
+                self.last_drawn_triangles = self._static[2] // 3
+                self._static[1].render(moderngl.TRIANGLES, vertices=self._static[2])
         if dynamic is not None and len(dynamic[0].triangles):
             data = _soup(dynamic[0], dynamic[1], dynamic[2], self.origin_n)
             if self._dyn_vbo is None or self._dyn_vao is None or len(data) > self._dyn_capacity:

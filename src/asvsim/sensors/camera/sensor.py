@@ -166,7 +166,7 @@ class CameraRig:
         key = (w, h)
         if key not in self._renderers:
             r = Renderer(w, h, origin_n=self.origin_n)
-            r.set_static(self._static_mesh, self._static_ids, self._static_albedo)
+            r.set_static(self._static_mesh, self._static_ids, self._static_albedo, objects=self.objects)
             self._renderers[key] = r
         return self._renderers[key]
 

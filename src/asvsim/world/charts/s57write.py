@@ -289,5 +289,63 @@ class S57CellWriter:
         self.close()
 
 
+def synthetic_cell(path: str | os.PathLike[str], half_m: float, tiles: int, islands: int, buoys: int,
+                   soundings: int, seed: int, lat0: float = 53.55, lon0: float = 9.95) -> Path:  # fmt: skip
+    """A synthetic approach-like cell over [-half_m, half_m]^2 metres around (lat0, lon0) (benchmarks, tests).
+
+    Seeded (`numpy.random.default_rng(seed)`): `tiles` x `tiles` depth areas (DEPARE, 2..25 m, edges of
+    40 points), `islands` noisy round islands (LNDARE, 300 points, radius 1..3 % of `half_m`) with
+    three buildings (BUISGL) and a pier (SLCONS line) each, `buoys` lateral buoys (BOYLAT, red/green,
+    shapes 1..5) and `soundings` soundings (SOUNDG, 3..30 m).
+    """
+    import math
+
+    import pymap3d
+
+    def ll(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        lat, lon, _ = pymap3d.ned2geodetic(x, y, 0.0, lat0, lon0, 0.0)
+        return np.c_[np.asarray(lon), np.asarray(lat)]
+
+    out = Path(path)
+    rng = np.random.default_rng(seed)
+    step = 2 * half_m / tiles
+    sub = 40
+    with S57CellWriter(out, scale=12000 if half_m > 2000 else 4000) as w:
+        corners = np.array([-half_m, -half_m, half_m, half_m])
+        w.add_area("M_NSYS", ll(corners, np.roll(corners, -1)), MARSYS=1)
+        for i in range(tiles):
+            for j in range(tiles):
+                x0, y0 = -half_m + i * step, -half_m + j * step
+                t = np.linspace(0.0, 1.0, sub, endpoint=False)
+                xs = np.r_[x0 + step * t, np.full(sub, x0 + step), x0 + step - step * t, np.full(sub, x0)]
+                ys = np.r_[np.full(sub, y0), y0 + step * t, np.full(sub, y0 + step), y0 + step - step * t]
+                d1 = float(rng.uniform(2.0, 25.0))
+                w.add_area("DEPARE", ll(xs, ys), DRVAL1=round(d1, 1), DRVAL2=round(d1 + 5.0, 1))
+        centres = rng.uniform(-0.9 * half_m, 0.9 * half_m, (islands, 2))
+        for k, (cx, cy) in enumerate(centres):
+            r0 = float(rng.uniform(0.01, 0.03) * half_m)
+            a = np.linspace(0, 2 * math.pi, 300, endpoint=False)
+            r = r0 * (1.0 + 0.15 * np.sin(3 * a + k) + 0.05 * rng.standard_normal(len(a)))
+            w.add_area("LNDARE", ll(cx + r * np.cos(a), cy + r * np.sin(a)), OBJNAM=f"Island {k}")
+            for _ in range(3):
+                bx, by = cx + rng.uniform(-0.4, 0.4) * r0, cy + rng.uniform(-0.4, 0.4) * r0
+                s = float(rng.uniform(5.0, 15.0))
+                w.add_area("BUISGL", ll(np.array([bx, bx, bx + s, bx + s]), np.array([by, by + s, by + s, by])),
+                           HEIGHT=round(float(rng.uniform(5, 30)), 1))  # fmt: skip
+            w.add_line("SLCONS", ll(np.array([cx + r0 * 1.1, cx + r0 * 1.6]), np.array([cy, cy])), CATSLC=4)
+        pts = rng.uniform(-half_m, half_m, (buoys, 2))
+        for k, (x, y) in enumerate(pts):
+            side = int(rng.integers(1, 3))
+            lon, lat = ll(np.array([x]), np.array([y]))[0]
+            w.add_point("BOYLAT", (lon, lat), BOYSHP=int(rng.integers(1, 6)), CATLAM=side,
+                        COLOUR=["3" if side == 1 else "4"], OBJNAM=f"B{k}")  # fmt: skip
+        per = 1000
+        for k in range(0, soundings, per):
+            n = min(per, soundings - k)
+            xy = rng.uniform(-half_m, half_m, (n, 2))
+            w.add_soundings(np.c_[ll(xy[:, 0], xy[:, 1]), rng.uniform(3.0, 30.0, n).round(1)])
+    return out
+
+
 #: Object classes of S-57 group 1 (skin of the earth); every other class is group 2.
 _GROUP1 = frozenset({"DEPARE", "DRGARE", "FLODOC", "HULKES", "LNDARE", "PONTON", "UNSARE"})

@@ -1,0 +1,152 @@
+"""Camera renderer culling: the culled render is the unculled render bit for bit; what gets culled.
+
+References: the same `Renderer` with `cull=False` (every static triangle drawn every frame, as
+before culling existed) rendering the same view.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from asvsim.sensors.camera.culling import StaticIndex
+from asvsim.sensors.camera.render import Lighting, Renderer, View
+from asvsim.sensors.camera.sensor import SEG_SKY, SEG_WATER, CameraRig, mesh_ids_albedo
+from asvsim.sensors.frames import rotation_from_euler
+from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, extrude
+
+try:
+    import moderngl
+
+    moderngl.create_standalone_context(backend="egl").release()
+    HAVE_EGL = True
+except Exception:  # pragma: no cover - machines without the EGL runtime
+    HAVE_EGL = False
+
+needs_egl = pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")
+OUTPUTS = ("rgb", "ids", "depth", "normals")
+
+
+def camera_rotation(yaw: float, pitch: float = 0.0) -> np.ndarray:
+    """Camera frame (x forward, y right, z down) to NED for a camera with this yaw and pitch (rad)."""
+    return rotation_from_euler(0.0, pitch, yaw)
+
+
+def render_pair(mesh, ids, albedo, views, objects=None, **kw):
+    """Unculled and culled renders of each view (and the culled renderer's drawn triangle counts)."""
+    out = []
+    with Renderer(64, 48, cull=False, **kw) as ref, Renderer(64, 48, cull=True, lod_px=None, **kw) as cul:
+        ref.set_static(mesh, ids, albedo, objects=objects)
+        cul.set_static(mesh, ids, albedo, objects=objects)
+        for v in views:
+            a = ref.render(v, outputs=OUTPUTS, time_s=0.3)
+            b = cul.render(v, outputs=OUTPUTS, time_s=0.3)
+            out.append((a, b, cul.last_drawn_triangles))
+    return out
+
+
+def assert_same(a, b) -> None:
+    np.testing.assert_array_equal(a.rgb, b.rgb)
+    np.testing.assert_array_equal(a.ids, b.ids)
+    np.testing.assert_array_equal(a.depth_planar, b.depth_planar)
+    np.testing.assert_array_equal(a.normals_n, b.normals_n)
+
+
+def scattered_scene(seed: int = 3) -> tuple[TriangleMesh, list[SceneObject]]:
+    """Round towers (40-gon prisms, caps split off) and small boxes around the origin, some overlapping."""
+    rng = np.random.default_rng(seed)
+    objs = []
+    for k in range(30):
+        cx, cy = rng.uniform(-150, 150, 2)
+        r = rng.uniform(2, 12) if k % 2 else rng.uniform(0.3, 1.0)
+        n = 40 if k % 2 else 4
+        a = np.linspace(0, 2 * math.pi, n, endpoint=False)
+        ring = np.c_[cx + r * np.cos(a), cy + r * np.sin(a)]
+        top = -float(rng.uniform(1, 25))
+        objs.append(SceneObject(k + 1, f"o{k}", SemanticClass.BUILDING, ring, top, 5.0, True))
+    mesh = TriangleMesh.concatenate([extrude(o.footprint_n, o.z_top, o.z_bottom, i) for i, o in enumerate(objs)])
+    return mesh, objs
+
+
+@needs_egl
+@pytest.mark.parametrize("cull_back_faces", [True, False])
+def test_culled_equals_unculled_bit_for_bit(cull_back_faces):
+    mesh, objs = scattered_scene()
+    ids, albedo = mesh_ids_albedo(mesh, objs)
+    fov = math.radians(70)
+    views = [
+        View(np.array([0.0, 0.0, -3.0]), camera_rotation(yaw), 64, 48, fov, far_m=far)
+        for yaw in np.linspace(0, 2 * math.pi, 6, endpoint=False)
+        for far in (20000.0, 60.0)
+    ]
+    views += [
+        View(np.array([0.0, 0.0, -40.0]), camera_rotation(0.5, -0.6), 64, 48, fov),  # above the roofs, looking down
+        View(np.array([-160.0, -160.0, -8.0]), camera_rotation(math.pi / 4), 64, 48, fov),  # between roof heights
+        View(np.array([0.0, 0.0, 2.0]), camera_rotation(1.0, 0.3), 64, 48, fov),  # under water, looking up
+    ]
+    pairs = render_pair(mesh, ids, albedo, views, cull_back_faces=cull_back_faces)
+    drawn = []
+    for a, b, n in pairs:
+        assert_same(a, b)
+        drawn.append(n)
+    assert len(set(a.ids.tobytes() for a, _b, _n in pairs)) > 5  # the views see different things
+    # The culling did cull: every view drew less than the whole mesh, some much less.
+    assert max(drawn) < len(mesh.triangles) and min(drawn) < 0.4 * len(mesh.triangles)
+
+
+def test_horizontal_caps_facing_away_and_frustum():
+    """Index-level checks: a cap seen from its back side and a chunk behind the camera are left out."""
+    ring = np.c_[10.0 * np.cos(np.linspace(0, 2 * np.pi, 40, endpoint=False)),
+                 10.0 * np.sin(np.linspace(0, 2 * np.pi, 40, endpoint=False))]  # fmt: skip
+    tower = extrude(ring + [50.0, 0.0], -20.0, 4.0, 0)  # in front of a camera looking north
+    behind = extrude(ring + [-50.0, 0.0], -20.0, 4.0, 1)
+    mesh = TriangleMesh.concatenate([tower, behind])
+    idx = StaticIndex(mesh.vertices_n, mesh.triangles, mesh.object_index)
+    nt = 38  # cap triangles of a 40-gon
+
+    def drawn(z: float, cull_back_faces: bool = True) -> set[int]:
+        v = View(np.array([0.0, 0.0, z]), camera_rotation(0.0), 64, 48, math.radians(90))
+        dl = idx.select(v, cull_back_faces)
+        return {int(t) for f, c in zip(dl.first, dl.count, strict=True) for t in range(f, f + c)}
+
+    tri_tower = set(range(len(tower.triangles)))
+    top, bottom = set(range(nt)), set(range(nt, 2 * nt))
+    # Between roof (-20) and bottom (4): neither cap faces the camera; nothing of the tower behind.
+    assert drawn(-5.0) == tri_tower - top - bottom
+    # Above the roof the roof faces the camera; the bottom still does not.
+    assert drawn(-30.0) == tri_tower - bottom
+    # Below the bottom cap (and inside the depth of nothing): the bottom faces it, the roof does not.
+    assert drawn(10.0) == tri_tower - top
+    # Both sides drawn: no cap is left out (the frustum still is).
+    assert drawn(-5.0, cull_back_faces=False) == tri_tower
+
+
+@needs_egl
+def test_port_world_is_unchanged_with_the_default_renderer():
+    """The port world with the default renderer (culling + level of detail) equals the unculled render."""
+    from asvsim.world.environments import load_world
+
+    scene = load_world("port")
+    mesh = scene.static_mesh()
+    rig = CameraRig(mesh, scene.objects)
+    ids, albedo = mesh_ids_albedo(mesh, scene.objects)
+    light = Lighting.at(11.0)
+    x0, y0, x1, y1 = scene.bounds_n
+    poses = [
+        (1.0, 1.0, 0.3),
+        (0.5 * (x0 + x1), 0.5 * (y0 + y1), 2.0),
+        (x0 + 20, y0 + 20, 0.8),
+        (x1 - 20, y1 - 20, -2.4),
+    ]
+    with Renderer(256, 144, origin_n=rig.origin_n, cull=False) as ref, Renderer(256, 144, origin_n=rig.origin_n) as new:
+        ref.set_static(mesh, ids, albedo)
+        new.set_static(mesh, ids, albedo, objects=scene.objects)
+        assert new.cull and new.lod_px is not None  # the defaults
+        for eta in poses:
+            for cam in ("front_center", "back_center"):
+                v = rig.view(cam, np.array(eta))
+                a = ref.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS)
+                b = new.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS)
+                assert_same(a, b)
