@@ -37,7 +37,10 @@ def camera_rotation(yaw: float, pitch: float = 0.0) -> np.ndarray:
 def render_pair(mesh, ids, albedo, views, objects=None, **kw):
     """Unculled and culled renders of each view (and the culled renderer's drawn triangle counts)."""
     out = []
-    with Renderer(64, 48, cull=False, **kw) as ref, Renderer(64, 48, cull=True, lod_px=None, **kw) as cul:
+    with (
+        Renderer(64, 48, cull=False, **kw) as ref,
+        Renderer(64, 48, cull=True, lod_px=None, cull_min_triangles=0, **kw) as cul,
+    ):
         ref.set_static(mesh, ids, albedo, objects=objects)
         cul.set_static(mesh, ids, albedo, objects=objects)
         for v in views:
@@ -140,13 +143,19 @@ def test_port_world_is_unchanged_with_the_default_renderer():
         (x0 + 20, y0 + 20, 0.8),
         (x1 - 20, y1 - 20, -2.4),
     ]
-    with Renderer(256, 144, origin_n=rig.origin_n, cull=False) as ref, Renderer(256, 144, origin_n=rig.origin_n) as new:
+    o = rig.origin_n
+    with (
+        Renderer(256, 144, origin_n=o, cull=False) as ref,
+        Renderer(256, 144, origin_n=o) as new,
+        Renderer(256, 144, origin_n=o, cull_min_triangles=0) as forced,
+    ):
         ref.set_static(mesh, ids, albedo)
-        new.set_static(mesh, ids, albedo, objects=scene.objects)
         assert new.cull and new.lod_px is not None  # the defaults
+        for r in (new, forced):
+            r.set_static(mesh, ids, albedo, objects=scene.objects)
         for eta in poses:
             for cam in ("front_center", "back_center"):
                 v = rig.view(cam, np.array(eta))
                 a = ref.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS)
-                b = new.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS)
-                assert_same(a, b)
+                for r in (new, forced):
+                    assert_same(a, r.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS))

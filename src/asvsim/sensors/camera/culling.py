@@ -52,7 +52,10 @@ _SPLIT_CAPS_TRIANGLES = 64
 #: Objects with fewer footprint vertices get no coarser levels.
 LOD_MIN_VERTICES = 12
 #: Coarser levels at most (tolerances tol_1 * 4^k).
-LOD_MAX_LEVELS = 5
+LOD_MAX_LEVELS = 8
+#: Tolerance of the first coarser level (fraction of the footprint's diagonal) and the growth a level.
+LOD_FIRST_TOLERANCE = 1.0 / 400.0
+LOD_GROWTH = 2.0
 
 _KIND_OTHER, _KIND_UP, _KIND_DOWN = 0, 1, 2
 #: A horizontal cap is culled only when the camera is this far beyond its plane (m): near the plane
@@ -160,7 +163,7 @@ def lod_levels(mesh: TriangleMesh, objects: Sequence[SceneObject]) -> tuple[LodM
             continue
         x0, y0, x1, y1 = poly.bounds
         size = math.hypot(x1 - x0, y1 - y0)
-        t = size / 400.0
+        t = size * LOD_FIRST_TOLERANCE
         last = p
         for level in range(1, LOD_MAX_LEVELS + 1):
             simple = shapely.simplify(poly, t, preserve_topology=True)
@@ -169,7 +172,7 @@ def lod_levels(mesh: TriangleMesh, objects: Sequence[SceneObject]) -> tuple[LodM
             nv = len(simple.exterior.coords) - 1 + sum(len(r.coords) - 1 for r in simple.interiors)
             if nv < 3:
                 break
-            if nv <= 0.75 * last:
+            if nv <= 0.85 * last:
                 try:
                     m = extrude(np.asarray(simple.exterior.coords)[:-1], o.z_top, o.z_bottom, i,
                                 [np.asarray(r.coords)[:-1] for r in simple.interiors])  # fmt: skip
@@ -182,7 +185,7 @@ def lod_levels(mesh: TriangleMesh, objects: Sequence[SceneObject]) -> tuple[LodM
                 last = nv
             if nv <= 4:
                 break
-            t *= 4.0
+            t *= LOD_GROWTH
     if not meshes:
         empty = LodMesh(TriangleMesh.empty(), np.zeros(0, dtype=np.int64))
         return empty, np.zeros(0, dtype=np.int64), tol
@@ -371,9 +374,10 @@ class StaticIndex:
         if cull_back_faces and len(ch):
             cz = float(view.position_n[2])
             k = self.kind[ch]
-            away = ((k == _KIND_UP) & (cz > self.cap_hi[ch] + _CAP_MARGIN_M)) | (
-                (k == _KIND_DOWN) & (cz < self.cap_lo[ch] - _CAP_MARGIN_M)
-            )
+            # Coarser levels also leave out caps seen edge-on (within the margin): their error is
+            # far below a pixel at the distances those levels are drawn from.
+            m = np.where(self.level[ch] > 0, -_CAP_MARGIN_M, _CAP_MARGIN_M)
+            away = ((k == _KIND_UP) & (cz > self.cap_hi[ch] + m)) | ((k == _KIND_DOWN) & (cz < self.cap_lo[ch] - m))
             ch = ch[~away]
         first, count = self.first[ch], self.count[ch]
         if len(first) > 1:  # merge consecutive runs

@@ -214,6 +214,10 @@ void main() {
 DEFAULT_LOD_PX: float | None = 0.5
 
 
+#: Static meshes with fewer triangles are drawn whole (choosing chunks would cost more than it saves).
+CULL_MIN_TRIANGLES = 4096
+
+
 class RenderUnavailable(RuntimeError):
     """No OpenGL context could be made on this machine (EGL/Mesa runtime missing)."""
 
@@ -354,7 +358,9 @@ class Renderer:
             as the LiDAR's ray caster skips exits; False draws both sides.
         cull: draw only the chunks of the static mesh that can reach the image (view frustum, far
             distance, horizontal caps facing away): the image is the same bit for bit
-            (`asvsim.sensors.camera.culling`); False draws every static triangle every frame.
+            (`asvsim.sensors.camera.culling`); False draws every static triangle every frame, as
+            does a static mesh of fewer than `cull_min_triangles` triangles (default
+            `CULL_MIN_TRIANGLES`).
         lod_px: with `cull`, draw objects the static mesh was given with (`set_static(objects=)`)
             at a coarser level of detail where its outline error projects to at most this many
             pixels, and drop objects whose box projects to at most this many; None: full detail
@@ -370,12 +376,14 @@ class Renderer:
         cull_back_faces: bool = True,
         cull: bool = True,
         lod_px: float | None = DEFAULT_LOD_PX,
+        cull_min_triangles: int = CULL_MIN_TRIANGLES,
     ) -> None:
         import moderngl
 
         if lod_px is not None and not (isinstance(lod_px, float | int) and math.isfinite(lod_px) and lod_px > 0):
             raise ValueError(f"lod_px must be None or a number of pixels > 0, got {lod_px!r}")
         self.cull = bool(cull)
+        self.cull_min_triangles = int(cull_min_triangles)
         self.lod_px = None if lod_px is None else float(lod_px)
         self._index: StaticIndex | None = None
         self._ibo: moderngl.Buffer | None = None
@@ -471,7 +479,7 @@ class Renderer:
         n_base = len(mesh.triangles)
         data = _soup(mesh, ids, albedo, self.origin_n)
         n_all = n_base
-        if self.cull:
+        if self.cull and n_base >= self.cull_min_triangles:
             tri = np.asarray(mesh.triangles, dtype=np.int64)
             verts = np.asarray(mesh.vertices_n, dtype=np.float64)
             oi = np.asarray(mesh.object_index, dtype=np.int64)
@@ -492,7 +500,7 @@ class Renderer:
             self._index = StaticIndex(verts, tri, oi, level, tolerance)
         vbo = self.ctx.buffer(data)
         self._static = (vbo, self._vao(vbo), 3 * n_base)
-        if self.cull:
+        if self._index is not None:
             self._ibo = self.ctx.buffer(reserve=max(4, 12 * n_all))
             self._ibo_vao = self.ctx.vertex_array(
                 self._mesh_prog,
