@@ -4,9 +4,15 @@
 degrees as shapely, attributes as a dict. Formats:
 
 - S-57 (`.000`; GDAL's S57 driver): update files `.001`, `.002`, ... next to the base cell are
-  applied by GDAL while reading (`UPDATES=APPLY`); they are listed in `SourceData.files` (and so in
-  the content hash). The file is checked as ISO 8211 first (every record's length field must add up
-  to the file size), so a truncated cell is refused instead of read in part. The horizontal datum
+  applied by GDAL while reading (`UPDATES=APPLY`): records inserted, deleted (RUIN 2) and modified
+  (RUIN 3: attributes, spatial pointers, coordinates); they are listed in `SourceData.files` (and
+  so in the content hash). Before that every update is checked against the cell and the updates
+  before it (`check_s57_updates`): its DSID UPDN must be its number, an insert must use a new record
+  id, a delete or modify must name a record there is, with RVER one above the record's version.
+  GDAL itself only warns and goes on when an update does not apply, which would leave a world
+  updated in part; here it is an error naming the update file and the record. The file is checked
+  as ISO 8211 first (every record's length field must add up to the file size), so a truncated
+  cell is refused instead of read in part. The horizontal datum
   (DSPM HDAT) must be 2 (WGS 84).
 - OSM (`.osm` XML, `.pbf`; GDAL's OSM driver): layers points, lines, multilinestrings,
   multipolygons; the `other_tags` column is unpacked into the attribute dict, so every OSM tag is a
@@ -145,6 +151,56 @@ def s57_update_files(base: Path) -> tuple[Path, ...]:
     return tuple(out)
 
 
+def check_s57_updates(base: Path, updates: tuple[Path, ...]) -> list[dict[str, Any]]:
+    """Check that every update applies to the cell as updated before it (see the module docstring).
+
+    Returns per update file its name, UPDN and the feature records it inserts, deletes and modifies
+    (vector records are checked alike, not counted). Raises ChartError naming the file and record.
+    """
+    from asvsim.world.charts.iso8211 import RUIN_DELETE, RUIN_INSERT, RUIN_MODIFY, Iso8211Error, dsid_text, record_keys
+
+    what = {100: "feature", 110: "isolated node", 120: "connected node", 130: "edge", 140: "face"}
+    try:
+        version = {k.ident: k.rver for k in record_keys(base)}
+    except Iso8211Error as exc:
+        raise ChartError(f"{base}: corrupt S-57 cell: {exc}") from None
+    out: list[dict[str, Any]] = []
+    for n, u in enumerate(updates, start=1):
+        try:
+            keys = record_keys(u)
+            updn = dsid_text(u).get("UPDN", "").strip()
+        except Iso8211Error as exc:
+            raise ChartError(f"{u}: corrupt S-57 update file: {exc}") from None
+        if updn and (not updn.isdigit() or int(updn) != n):
+            raise ChartError(f"{u}: update number (DSID UPDN) is {updn!r}, the file name says {n}")
+        counts = {"file": u.name, "update": n, "inserted": 0, "deleted": 0, "modified": 0}
+        for k in keys:
+            rec = f"{what.get(k.rcnm, f'RCNM {k.rcnm}')} record RCID {k.rcid}"
+            cur = version.get(k.ident)
+            if k.ruin == RUIN_INSERT:
+                if cur is not None:
+                    raise ChartError(f"{u}: inserts {rec}, which the cell already has (version {cur})")
+                version[k.ident] = k.rver
+                counts["inserted"] += k.rcnm == 100
+            elif k.ruin in (RUIN_DELETE, RUIN_MODIFY):
+                verb = "deletes" if k.ruin == RUIN_DELETE else "modifies"
+                if cur is None:
+                    raise ChartError(f"{u}: {verb} {rec}, which the cell does not have (deleted or never inserted)")
+                if k.rver != cur + 1:
+                    raise ChartError(f"{u}: {verb} {rec} with RVER {k.rver}; the record is at version {cur}, "
+                                     f"so the update must have RVER {cur + 1}")  # fmt: skip
+                if k.ruin == RUIN_DELETE:
+                    del version[k.ident]
+                    counts["deleted"] += k.rcnm == 100
+                else:
+                    version[k.ident] = k.rver
+                    counts["modified"] += k.rcnm == 100
+            else:
+                raise ChartError(f"{u}: {rec} has update instruction RUIN {k.ruin}; S-57 knows 1, 2 and 3")
+        out.append(counts)
+    return out
+
+
 def _value(v: Any) -> Any:
     """A plain Python value from a pyogrio field value (None for unset / NaN)."""
     if v is None:
@@ -208,6 +264,7 @@ def read_source(path: str | Path) -> SourceData:
         updates = s57_update_files(p)
         for u in updates:
             check_iso8211(u)
+        update_counts = check_s57_updates(p, updates)
         files = (p, *updates)
     try:
         layers = [str(row[0]) for row in pyogrio.list_layers(p)]
@@ -231,6 +288,8 @@ def read_source(path: str | Path) -> SourceData:
         features.extend(feats)
     if fmt == "s57" and "scale" not in info:
         raise ChartError(f"{p}: an S-57 cell without a data set identification record (DSID)")
+    if fmt == "s57":
+        info["updates"] = update_counts
     return SourceData(p, fmt, files, tuple(features), info)
 
 

@@ -9,9 +9,12 @@ feature records that point at them.
 Geometry: lon/lat degrees (WGS84). Areas: each ring is two edges between two connected nodes.
 Soundings: one isolated node carrying a 3-D multipoint (lon, lat, depth in metres).
 
-The writer writes every record as an insert (RUIN = 1, RVER = 1): an update file (`.001`) made here
-adds features to its base cell (GDAL's reader applies it); deleting or modifying records in an
-update is beyond GDAL's writer.
+GDAL's writer writes every record as an insert (RUIN = 1, RVER = 1). For update files this module
+also writes deletions and modifications of feature records (`delete_feature`, `modify_feature`):
+GDAL writes them as feature records with the target's record id (FRID + FOID, and ATTF with the
+changed attributes for a modification), and `close()` then sets their RUIN (2 delete, 3 modify)
+and RVER (the target's version + 1) in the file itself (`asvsim.world.charts.iso8211.set_versions`:
+fixed-width binary subfields, the records keep their lengths). GDAL's reader applies such updates.
 
 Usage::
 
@@ -148,6 +151,7 @@ class S57CellWriter:
         if not self._ds:
             raise RuntimeError(f"{self.path}: GDAL could not create the cell: {lib.CPLGetLastErrorMsg().decode()}")
         self._rcid = {RCNM_VI: 0, RCNM_VC: 0, RCNM_VE: 0, 100: 0}
+        self._versions: dict[tuple[str, int], tuple[int, int]] = {}
         self._fidn = 0
         self.rcid_base = int(first_record_id) - 1
 
@@ -275,11 +279,47 @@ class S57CellWriter:
             rings += [(self._edge(r[: m + 1], a, b), usag), (self._edge(r[m:], b, a), usag)]
         return self._feature(objl, PRIM_AREA, [(RCNM_VE, e, 1, usag, 255) for e, usag in rings], attrs)
 
+    def delete_feature(self, objl: str, rcid: int, rver: int, prim: int, fidn: int | None = None) -> None:
+        """An update record deleting feature record `rcid` (class `objl`, primitive `prim`), now at `rver`.
+
+        The record written has RVER = rver + 1 and RUIN = 2. `fidn`: its FOID FIDN (default `rcid`:
+        this writer gives feature records FIDN = RCID).
+        """
+        self._update(objl, rcid, rver, prim, fidn, 2, {})
+
+    def modify_feature(self, objl: str, rcid: int, rver: int, prim: int, fidn: int | None = None,
+                       **attrs: Any) -> None:  # fmt: skip
+        """An update record modifying feature record `rcid` (now at version `rver`).
+
+        The given attributes replace the feature's (RVER = rver + 1, RUIN = 3); its geometry stays.
+        """
+        if not attrs:
+            raise ValueError("S-57 writer: modify_feature needs at least one attribute to change")
+        self._update(objl, rcid, rver, prim, fidn, 3, attrs)
+
+    def _update(self, objl: str, rcid: int, rver: int, prim: int, fidn: int | None, ruin: int,
+                attrs: dict[str, Any]) -> None:  # fmt: skip
+        if int(rver) < 1:
+            raise ValueError(f"S-57 writer: rver must be >= 1 (the target's current version), got {rver}")
+        if ("FRID", int(rcid)) in self._versions:
+            raise ValueError(f"S-57 writer: record {rcid} is already updated in this file")
+        self._write(objl, {
+            "RCID": int(rcid), "PRIM": int(prim), "GRUP": 1 if objl in _GROUP1 else 2, "AGEN": self.agency,
+            "FIDN": int(rcid if fidn is None else fidn), "FIDS": 1, **attrs,
+        })  # fmt: skip
+        self._versions[("FRID", int(rcid))] = (int(rver) + 1, ruin)
+
     def close(self) -> None:
-        """Finish the file (GDAL writes it out on close)."""
+        """Finish the file (GDAL writes it out on close), then mark the delete / modify records."""
         if self._ds:
             _gdal().GDALClose(self._ds)
             self._ds = None
+            if self._versions:
+                from asvsim.world.charts.iso8211 import set_versions
+
+                done = set_versions(self.path, self._versions)
+                if done != len(self._versions):
+                    raise RuntimeError(f"{self.path}: marked {done} of {len(self._versions)} update records")
 
     def __enter__(self) -> S57CellWriter:
         return self
