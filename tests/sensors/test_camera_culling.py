@@ -159,3 +159,17 @@ def test_port_world_is_unchanged_with_the_default_renderer():
                 a = ref.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS)
                 for r in (new, forced):
                     assert_same(a, r.render(v, light=light, water_id=SEG_WATER, sky_id=SEG_SKY, outputs=OUTPUTS))
+
+
+@needs_egl
+def test_renderers_alive_together_draw_their_own_scenes():
+    """Each renderer makes its own GL context current (a camera rig holds one per image size)."""
+    ring = np.array([[10.0, -5.0], [10.0, 5.0], [20.0, 5.0], [20.0, -5.0]])
+    view = View(np.array([0.0, 0.0, -2.0]), np.eye(3), 64, 48, math.radians(90))
+    with Renderer(64, 48) as first, Renderer(64, 48) as second:
+        first.set_static(extrude(ring, -10.0, 1.0, 0), np.full(12, 7), np.full((12, 3), 0.5))
+        second.set_static(extrude(ring + [0.0, 30.0], -10.0, 1.0, 0), np.full(12, 9), np.full((12, 3), 0.5))
+        a, b = first.render(view).ids, second.render(view).ids
+        assert (a == 7).sum() > 100 and not (a == 9).any()
+        assert not (b == 7).any()  # the second box is outside the view
+        np.testing.assert_array_equal(first.render(view).ids, a)

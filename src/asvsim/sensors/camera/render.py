@@ -463,6 +463,12 @@ class Renderer:
                 `Scene.static_mesh()`): their extruded footprints get coarser levels of detail
                 (used with `lod_px`); None: no levels of detail.
         """
+        with self.ctx:  # this renderer's GL context current (another renderer's may be)
+            self._set_static(mesh, ids, albedo, objects)
+
+    def _set_static(
+        self, mesh: TriangleMesh, ids: np.ndarray, albedo: np.ndarray, objects: Sequence[SceneObject] | None
+    ) -> None:
         for res in (self._ibo_vao, self._ibo):
             if res is not None:
                 res.release()
@@ -580,6 +586,19 @@ class Renderer:
         Returns:
             `RenderOutput` with the requested arrays (others None), top row first.
         """
+        with self.ctx:  # this renderer's GL context current (another renderer's may be)
+            return self._render(view, dynamic, light, time_s, water_id, sky_id, outputs)
+
+    def _render(
+        self,
+        view: View,
+        dynamic: tuple[TriangleMesh, np.ndarray, np.ndarray] | None,
+        light: Lighting | None,
+        time_s: float,
+        water_id: int,
+        sky_id: int,
+        outputs: tuple[str, ...],
+    ) -> RenderOutput:
         if (view.width, view.height) != (self.width, self.height):
             raise ValueError(
                 f"view size {view.width}x{view.height} differs from the renderer's {self.width}x{self.height}"
