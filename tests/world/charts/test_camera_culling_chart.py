@@ -86,7 +86,7 @@ def test_exact_culling_and_the_level_of_detail_bound(approach):
         ref.set_static(mesh, ids, albedo)
         exact.set_static(mesh, ids, albedo, objects=approach.objects)
         lod.set_static(mesh, ids, albedo, objects=approach.objects)
-        assert lod.lod_px == DEFAULT_LOD_PX == 0.5
+        assert lod.lod_px == DEFAULT_LOD_PX == 1.0
         drawn_exact, drawn_lod = [], []
         for v in views(approach):
             a = ref.render(v, **kw)

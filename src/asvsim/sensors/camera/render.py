@@ -211,7 +211,7 @@ void main() {
 
 
 #: Default level-of-detail budget of `Renderer` (pixels): outline errors at most this on screen.
-DEFAULT_LOD_PX: float | None = 0.5
+DEFAULT_LOD_PX: float | None = 1.0
 
 
 #: Static meshes with fewer triangles are drawn whole (choosing chunks would cost more than it saves).
