@@ -58,7 +58,12 @@ def assert_same(a, b) -> None:
 
 
 def scattered_scene(seed: int = 3) -> tuple[TriangleMesh, list[SceneObject]]:
-    """Round towers (40-gon prisms, caps split off) and small boxes around the origin, some overlapping."""
+    """Round towers (40-gon prisms, caps split off) and small boxes around the origin.
+
+    Triples of towers overlap with the same roof height, two of them the very same prism (the
+    drawing order decides which id wins where depths tie), and the mesh lists the objects in a
+    shuffled order.
+    """
     rng = np.random.default_rng(seed)
     objs = []
     for k in range(30):
@@ -66,10 +71,13 @@ def scattered_scene(seed: int = 3) -> tuple[TriangleMesh, list[SceneObject]]:
         r = rng.uniform(2, 12) if k % 2 else rng.uniform(0.3, 1.0)
         n = 40 if k % 2 else 4
         a = np.linspace(0, 2 * math.pi, n, endpoint=False)
-        ring = np.c_[cx + r * np.cos(a), cy + r * np.sin(a)]
         top = -float(rng.uniform(1, 25))
-        objs.append(SceneObject(k + 1, f"o{k}", SemanticClass.BUILDING, ring, top, 5.0, True))
-    mesh = TriangleMesh.concatenate([extrude(o.footprint_n, o.z_top, o.z_bottom, i) for i, o in enumerate(objs)])
+        for dx in (0.0, 3.0, 0.0) if k % 3 == 1 else (0.0,):  # the third: the first again, exactly
+            ring = np.c_[cx + dx + r * np.cos(a), cy + r * np.sin(a)]
+            objs.append(SceneObject(len(objs) + 1, f"o{len(objs)}", SemanticClass.BUILDING, ring, top, 5.0, True))
+    order = rng.permutation(len(objs))
+    mesh = TriangleMesh.concatenate([extrude(objs[i].footprint_n, objs[i].z_top, objs[i].z_bottom, int(i))
+                                     for i in order])  # fmt: skip
     return mesh, objs
 
 

@@ -14,18 +14,24 @@ Per view (`StaticIndex.select`) the renderer draws only
 
 These two are exact: the image is the unculled image bit for bit (colour, depth, ids, normals), as
 the triangles drawn are the same triangles in the same order (the order decides ties in the depth
-test between coplanar faces, so it is kept: chunks are drawn in mesh order).
+test between coplanar faces, so it is kept: chunks are drawn in mesh order). Meshes under
+`render.CULL_MIN_TRIANGLES` are drawn whole (choosing would cost more than it saves).
 
 Level of detail (optional, `lod_px`): an object known as an extruded prism (`SceneObject`
 footprint, heights) also gets coarser copies, its footprint simplified (Douglas-Peucker, shapely,
-topology kept) with tolerances growing 4x a level. Per view each object is drawn at the coarsest
-level whose outline error projects to at most `lod_px` pixels at the object's nearest planar depth
-(bound: f * tol * sqrt(1 + tan(hfov/2)^2 + tan(vfov/2)^2) / depth), and not at all when its whole
-bounding box projects to at most `lod_px` pixels. Every pixel this changes lies within `lod_px`
-pixels of an object's silhouette in the full-detail image (ids and depth), except the shading of
-merged wall faces (their normal is the merged face's: colour only); `tests/sensors/test_camera_culling.py`
-checks both the exact culling (bit for bit) and the bound (differing pixels on silhouettes, their
-share of the image).
+topology kept) with tolerances from 1/400 of its diagonal, doubling a level. Per view each object
+is drawn at the coarsest level whose outline error projects to at most `lod_px` pixels at the
+object's nearest planar depth (the largest image motion of a point moved by tol metres at planar
+depth x is f * tol * sqrt(1 + tan(hfov/2)^2 + tan(vfov/2)^2) / x pixels), and not at all when its
+whole bounding box projects to at most `lod_px` pixels; coarser levels also leave out caps seen
+edge-on. What this changes: segmentation ids only next to silhouettes (within `lod_px`), depth
+where the ids agree only as a sub-pixel shift of a surface, colour also on merged wall faces (their
+normal is the merged face's). Tests: `tests/sensors/test_camera_culling.py` (exact culling bit for
+bit), `tests/world/charts/test_camera_culling_chart.py` (a chart world: exact culling bit for bit;
+the default level of detail: changed ids <= 0.2 % of the pixels, each within one pixel of a
+silhouette, depth within the 3 x 3 neighbourhood's range or 0.5 %, colour changed by more than 8
+levels in <= 0.2 % of the pixels; measured at 256 x 144 over seven views: at most 11 changed ids
+and 3 such colours).
 
 Frames: world NED, metres; the camera frame of `View` (x forward, y right, z down).
 """
@@ -308,6 +314,14 @@ class StaticIndex:
         tol[:, 0] = 0.0
         self.tolerance = tol
         self.has_lod = bool(np.isfinite(tol[:, 1:]).any())
+        # Drawing order: full-detail chunks in vertex-buffer (= mesh) order, whatever the mesh's order
+        # of objects; an object's coarser chunks where its first full-detail chunk is.
+        obj_first = np.full(n_obj, np.iinfo(np.int64).max)
+        np.minimum.at(obj_first, self.slot[base], self.first[base])
+        primary = np.where(self.level == 0, self.first, obj_first[self.slot])
+        rank = np.empty(c, dtype=np.int64)
+        rank[np.lexsort((self.first, self.level, primary))] = np.arange(c)
+        self.draw_rank = rank
 
     @property
     def chunks(self) -> int:
@@ -379,6 +393,7 @@ class StaticIndex:
             m = np.where(self.level[ch] > 0, -_CAP_MARGIN_M, _CAP_MARGIN_M)
             away = ((k == _KIND_UP) & (cz > self.cap_hi[ch] + m)) | ((k == _KIND_DOWN) & (cz < self.cap_lo[ch] - m))
             ch = ch[~away]
+        ch = ch[np.argsort(self.draw_rank[ch], kind="stable")]
         first, count = self.first[ch], self.count[ch]
         if len(first) > 1:  # merge consecutive runs
             brk = np.r_[True, first[1:] != first[:-1] + count[:-1]]
