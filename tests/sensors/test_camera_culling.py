@@ -181,3 +181,25 @@ def test_renderers_alive_together_draw_their_own_scenes():
         assert (a == 7).sum() > 100 and not (a == 9).any()
         assert not (b == 7).any()  # the second box is outside the view
         np.testing.assert_array_equal(first.render(view).ids, a)
+
+
+def test_lod_prism_is_the_scene_extrusion():
+    """`culling.prism` (the coarser levels' meshes) builds the same closed prism as `scene.extrude`."""
+    from shapely.geometry import Polygon
+
+    from asvsim.sensors.camera.culling import prism
+
+    outer = np.array([[0.0, 0.0], [30.0, 0.0], [30.0, 20.0], [12.0, 26.0], [0.0, 20.0]])
+    hole = np.array([[10.0, 5.0], [10.0, 12.0], [18.0, 12.0], [18.0, 5.0]])
+    for ring in (outer, outer[::-1]):
+        a = prism(Polygon(ring, [hole]), -4.0, 3.0, 5)
+        b = extrude(ring, -4.0, 3.0, 5, [hole])
+
+        def faces(m: TriangleMesh) -> np.ndarray:
+            p = m.vertices_n[m.triangles]
+            n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+            rows = np.c_[p.mean(axis=1), n / np.linalg.norm(n, axis=1, keepdims=True)]
+            return rows[np.lexsort(np.round(rows, 9).T[::-1])]
+
+        np.testing.assert_allclose(faces(a), faces(b), atol=1e-9)
+        assert set(a.object_index.tolist()) == {5}

@@ -18,8 +18,9 @@ test between coplanar faces, so it is kept: chunks are drawn in mesh order). Mes
 `render.CULL_MIN_TRIANGLES` are drawn whole (choosing would cost more than it saves).
 
 Level of detail (optional, `lod_px`): an object known as an extruded prism (`SceneObject`
-footprint, heights) also gets coarser copies, its footprint simplified (Douglas-Peucker, shapely,
-topology kept) with tolerances from 1/400 of its diagonal, doubling a level. Per view each object
+footprint, heights) also gets coarser copies, its footprint simplified (Douglas-Peucker, shapely;
+topology kept where the plain one gives no valid polygon) with tolerances from 1/400 of its
+diagonal, doubling a level (a level kept when it has at most 70 % of the last one's vertices). Per view each object
 is drawn at the coarsest level whose outline error projects to at most `lod_px` pixels at the
 object's nearest planar depth (the largest image motion of a point moved by tol metres at planar
 depth x is f * tol * sqrt(1 + tan(hfov/2)^2 + tan(vfov/2)^2) / x pixels), and not at all when its
@@ -31,7 +32,7 @@ bit), `tests/world/charts/test_camera_culling_chart.py` (a chart world: exact cu
 the default level of detail: changed ids <= 0.2 % of the pixels, each within one pixel of a
 silhouette, depth within the 3 x 3 neighbourhood's range or 0.5 %, colour changed by more than 8
 levels in <= 0.2 % of the pixels; measured at 256 x 144 over seven views: at most 11 changed ids
-and 3 such colours).
+and 12 such colours in a view of 36,864 pixels).
 
 Frames: world NED, metres; the camera frame of `View` (x forward, y right, z down).
 """
@@ -41,11 +42,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from asvsim.world.scene import TriangleMesh, extrude
+from asvsim.world.scene import TriangleMesh
 
 if TYPE_CHECKING:
     from asvsim.sensors.camera.render import View
@@ -62,6 +63,8 @@ LOD_MAX_LEVELS = 8
 #: Tolerance of the first coarser level (fraction of the footprint's diagonal) and the growth a level.
 LOD_FIRST_TOLERANCE = 1.0 / 400.0
 LOD_GROWTH = 2.0
+#: A level is kept when it has at most this fraction of the vertices of the last level kept.
+LOD_KEEP_FRACTION = 0.7
 
 _KIND_OTHER, _KIND_UP, _KIND_DOWN = 0, 1, 2
 #: A horizontal cap is culled only when the camera is this far beyond its plane (m): near the plane
@@ -115,6 +118,46 @@ def _runs(keys: np.ndarray, max_len: int) -> tuple[np.ndarray, np.ndarray]:
             firsts.append(a)
             counts.append(min(max_len, e - a))
     return np.asarray(firsts, dtype=np.int64), np.asarray(counts, dtype=np.int64)
+
+
+def _ccw(ring: np.ndarray, ccw: bool) -> np.ndarray:
+    """The ring (P, 2), no closing point, counter-clockwise (x, y math sense) or clockwise."""
+    r = np.asarray(ring, dtype=np.float64)[:, :2]
+    if len(r) > 1 and np.array_equal(r[0], r[-1]):
+        r = r[:-1]
+    area2 = np.dot(r[:, 0], np.roll(r[:, 1], -1)) - np.dot(np.roll(r[:, 0], -1), r[:, 1])
+    return r if (area2 > 0) == ccw else r[::-1]
+
+
+def prism(poly: Any, z_top: float, z_bottom: float, object_index: int) -> TriangleMesh:
+    """A closed prism of a shapely polygon from z_top to z_bottom (NED), outward normals.
+
+    The same construction as `asvsim.world.scene.extrude` (constrained Delaunay caps, one quad per
+    ring edge), with the caps' coordinates taken in one call.
+    """
+    import shapely
+
+    tris = shapely.get_coordinates(shapely.constrained_delaunay_triangles(poly)).reshape(-1, 4, 2)[:, :3]
+    a, b, c = tris[:, 0], tris[:, 1], tris[:, 2]
+    ccw = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]) > 0
+    tris[ccw] = tris[ccw][:, [0, 2, 1]]  # clockwise in (x, y): NED normal -z (up) on the top cap
+    nt = len(tris)
+    top = np.c_[tris.reshape(-1, 2), np.full(3 * nt, z_top)]
+    bot = np.c_[tris[:, [0, 2, 1]].reshape(-1, 2), np.full(3 * nt, z_bottom)]
+    verts, faces = [top, bot], [np.arange(6 * nt).reshape(-1, 3)]
+    base = 6 * nt
+    rings = [_ccw(np.asarray(poly.exterior.coords), True)] + [_ccw(np.asarray(h.coords), False) for h in poly.interiors]
+    for ring in rings:
+        n = len(ring)
+        q = np.roll(ring, -1, axis=0)
+        quad = np.stack([np.c_[ring, np.full(n, z_top)], np.c_[q, np.full(n, z_top)],
+                         np.c_[q, np.full(n, z_bottom)], np.c_[ring, np.full(n, z_bottom)]], axis=1)  # fmt: skip
+        idx = base + 4 * np.arange(n)[:, None]
+        faces.append(np.concatenate([idx + [0, 1, 2], idx + [0, 2, 3]]))
+        verts.append(quad.reshape(-1, 3))
+        base += 4 * n
+    f = np.concatenate(faces).astype(np.int32)
+    return TriangleMesh(np.concatenate(verts), f, np.full(len(f), object_index, dtype=np.int32))
 
 
 def _ring_count(o: SceneObject) -> tuple[int, int]:
@@ -172,18 +215,16 @@ def lod_levels(mesh: TriangleMesh, objects: Sequence[SceneObject]) -> tuple[LodM
         t = size * LOD_FIRST_TOLERANCE
         last = p
         for level in range(1, LOD_MAX_LEVELS + 1):
-            simple = shapely.simplify(poly, t, preserve_topology=True)
+            simple = shapely.simplify(poly, t, preserve_topology=False)  # plain Douglas-Peucker: fast
+            if simple.geom_type != "Polygon" or simple.is_empty or not simple.is_valid:
+                simple = shapely.simplify(poly, t, preserve_topology=True)
             if simple.geom_type != "Polygon" or simple.is_empty or not simple.is_valid or simple.area <= 0:
                 break
             nv = len(simple.exterior.coords) - 1 + sum(len(r.coords) - 1 for r in simple.interiors)
             if nv < 3:
                 break
-            if nv <= 0.85 * last:
-                try:
-                    m = extrude(np.asarray(simple.exterior.coords)[:-1], o.z_top, o.z_bottom, i,
-                                [np.asarray(r.coords)[:-1] for r in simple.interiors])  # fmt: skip
-                except ValueError:
-                    break
+            if nv <= LOD_KEEP_FRACTION * last:
+                m = prism(simple, o.z_top, o.z_bottom, i)
                 meshes.append(m)
                 sources.append(np.full(len(m.triangles), s, dtype=np.int64))
                 levels.append(np.full(len(m.triangles), level, dtype=np.int64))
