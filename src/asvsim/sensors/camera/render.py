@@ -15,6 +15,9 @@ One `render()` call draws one view into a multiple-render-target framebuffer:
 - surface normal (float32, world NED, unit): the geometric normal facing the camera; the water's is
   (0, 0, -1) (waves shade the colour only, the geometry stays a flat plane so depth is exact).
 
+The static mesh is culled per view and far objects drawn at a coarser level of detail
+(`asvsim.sensors.camera.culling`: what is exact, what the level of detail may change).
+
 Camera frame (AirSim convention): x forward (optical axis), y right, z down. Pixel (row i, col j)
 has its centre at image coordinates (u, v) = (j + 0.5, i + 0.5); its ray in the camera frame is
 (1, (u - cx) / f, (v - cy) / f) with cx = W / 2, cy = H / 2 and f = (W / 2) / tan(hfov / 2) (square
@@ -365,6 +368,10 @@ class Renderer:
             at a coarser level of detail where its outline error projects to at most this many
             pixels, and drop objects whose box projects to at most this many; None: full detail
             only. Changes pixels within that distance of silhouettes (see the culling module).
+        cull_min_triangles: static meshes with fewer triangles are drawn whole.
+
+    Attributes:
+        last_drawn_triangles: static triangles the last `render` drew.
     """
 
     def __init__(
@@ -383,6 +390,8 @@ class Renderer:
         if lod_px is not None and not (isinstance(lod_px, float | int) and math.isfinite(lod_px) and lod_px > 0):
             raise ValueError(f"lod_px must be None or a number of pixels > 0, got {lod_px!r}")
         self.cull = bool(cull)
+        if not isinstance(cull_min_triangles, int | np.integer) or cull_min_triangles < 0:
+            raise ValueError(f"cull_min_triangles must be an integer >= 0, got {cull_min_triangles!r}")
         self.cull_min_triangles = int(cull_min_triangles)
         self.lod_px = None if lod_px is None else float(lod_px)
         self._index: StaticIndex | None = None
