@@ -62,7 +62,8 @@ def camera_fps(scenes: dict, rounds: int, frames: int) -> dict:
     Every round renders `frames` frames with each (world, variant) in turn (interleaved, so the load
     of other processes falls on all alike) and keeps the median frame time per round. Returns per
     (world, variant) the fps of every round and the static triangles drawn, and per variant the
-    ratio port / chart of every round.
+    ratio port / chart of every round, and the seconds each renderer took to set up (context,
+    static mesh upload, chunks and levels of detail).
     """
     from asvsim.sensors.camera.render import DEFAULT_LOD_PX, Renderer
     from asvsim.sensors.camera.sensor import SEG_SKY, SEG_WATER, CameraRig, mesh_ids_albedo
@@ -71,14 +72,17 @@ def camera_fps(scenes: dict, rounds: int, frames: int) -> dict:
                 "default": {"cull": True, "lod_px": DEFAULT_LOD_PX}}  # fmt: skip
     eta = np.array([1.0, 1.0, 0.3])
     jobs = []
+    setup_s: dict[str, float] = {}
     for world, scene in scenes.items():
         mesh = scene.static_mesh()
         rig = CameraRig(mesh, scene.objects)
         view = rig.view("front_center", eta)
         ids, albedo = mesh_ids_albedo(mesh, scene.objects)
         for variant in CAMERA_VARIANTS:
+            t = time.perf_counter()
             r = Renderer(view.width, view.height, origin_n=rig.origin_n, **settings[variant])
             r.set_static(mesh, ids, albedo, objects=scene.objects)
+            setup_s[f"{world}/{variant}"] = round(time.perf_counter() - t, 2)
             r.render(view, light=rig.lighting, water_id=SEG_WATER, sky_id=SEG_SKY)
             jobs.append((world, variant, r, view, rig.lighting))
     fps: dict[str, list[float]] = {f"{w}/{v}": [] for w, v, *_ in jobs}
@@ -95,7 +99,7 @@ def camera_fps(scenes: dict, rounds: int, frames: int) -> dict:
     for *_, r, _v, _l in jobs:
         r.release()
     worlds = list(scenes)
-    out: dict = {"fps": fps, "triangles_drawn": tris}
+    out: dict = {"fps": fps, "triangles_drawn": tris, "renderer_setup_s": setup_s}
     if len(worlds) == 2:
         a, b = worlds
         out["ratio_port_over_chart"] = {
