@@ -203,3 +203,40 @@ def test_lod_prism_is_the_scene_extrusion():
 
         np.testing.assert_allclose(faces(a), faces(b), atol=1e-9)
         assert set(a.object_index.tolist()) == {5}
+
+
+def test_level_of_detail_follows_distance():
+    """Coarser levels farther away, each within its pixel budget; a sub-pixel object is left out."""
+    from asvsim.sensors.camera.culling import lod_levels
+
+    rng = np.random.default_rng(4)
+    a = np.linspace(0, 2 * math.pi, 300, endpoint=False)
+    r = 60.0 * (1.0 + 0.05 * rng.standard_normal(300))
+    island = SceneObject(1, "island", SemanticClass.LAND, np.c_[r * np.cos(a), r * np.sin(a)], -2.0, 20.0, True)
+    buoy = SceneObject(2, "buoy", SemanticClass.BUOY, np.array([[0, 100.0], [0.5, 100], [0.5, 100.5]]), -1, 0.5, True)
+    objs = [island, buoy]
+    mesh = TriangleMesh.concatenate([extrude(o.footprint_n, o.z_top, o.z_bottom, i) for i, o in enumerate(objs)])
+    lod, level, tol = lod_levels(mesh, objs)
+    assert np.isfinite(tol[0, 1:]).sum() >= 3 and not np.isfinite(tol[1, 1:]).any()  # the triangle has no levels
+    tri = np.r_[mesh.triangles, lod.mesh.triangles + len(mesh.vertices_n)]
+    idx = StaticIndex(
+        np.r_[mesh.vertices_n, lod.mesh.vertices_n], tri, np.r_[mesh.object_index, lod.mesh.object_index],
+        np.r_[np.zeros(len(mesh.triangles), int), level], tol,
+    )  # fmt: skip
+    chosen, buoy_drawn = [], []
+    for dist in (100.0, 400.0, 1600.0, 6400.0):
+        v = View(np.array([-dist, 0.0, -3.0]), camera_rotation(0.0), 256, 144, math.radians(90))
+        dl = idx.select(v, True, lod_px=1.0)
+        drawn = np.concatenate([np.arange(f, f + c) for f, c in zip(dl.first, dl.count, strict=True)])
+        obj = np.r_[mesh.object_index, lod.mesh.object_index][drawn]
+        lv = np.r_[np.zeros(len(mesh.triangles), int), level][drawn]
+        assert len(set(lv[obj == 0].tolist())) == 1  # one level of the island at a time
+        k = int(lv[obj == 0][0])
+        near = dist - 60.0 * 1.2  # a lower bound of the island's nearest depth
+        assert v.focal_px * math.sqrt(1 + 1 + (72 / 128) ** 2) * tol[0, k] / near <= 1.0 * 1.2
+        chosen.append(k)
+        buoy_drawn.append(bool((obj == 1).any()))
+    assert chosen == sorted(chosen) and chosen[0] == 0 and chosen[-1] >= 3
+    assert buoy_drawn[0] and not buoy_drawn[-1]  # 0.7 m at 6.4 km: a tenth of a pixel
+    full = idx.select(View(np.array([-6400.0, 0.0, -3.0]), camera_rotation(0.0), 256, 144, math.radians(90)), True)
+    assert full.count.sum() > 0 and int((full.first + full.count).max()) <= len(mesh.triangles)  # level 0 only

@@ -276,7 +276,8 @@ class StaticIndex:
         object_index: (T,) the owning object of each triangle.
         level: (T,) detail level of each triangle (0: full detail).
         tolerance: (n_objects, levels) outline tolerance per object index and level, metres (see
-            `lod_levels`); None: every triangle is level 0.
+            `lod_levels`); None: no level of detail (every triangle level 0, no object left out
+            for being small).
     """
 
     def __init__(
@@ -354,7 +355,8 @@ class StaticIndex:
         tol[self.range_end <= self.range_start] = np.inf
         tol[:, 0] = 0.0
         self.tolerance = tol
-        self.has_lod = bool(np.isfinite(tol[:, 1:]).any())
+        # Level of detail (coarser levels, sub-pixel objects left out) only with a tolerance table.
+        self.has_lod = tolerance is not None
         # Drawing order: full-detail chunks in vertex-buffer (= mesh) order, whatever the mesh's order
         # of objects; an object's coarser chunks where its first full-detail chunk is.
         obj_first = np.full(n_obj, np.iinfo(np.int64).max)

@@ -510,8 +510,6 @@ class Renderer:
                     oi = np.concatenate([oi, np.asarray(lod.mesh.object_index, dtype=np.int64)])
                     level = np.concatenate([level, lod_level])
                     n_all += len(lod.mesh.triangles)
-                else:
-                    tolerance = None
             self._index = StaticIndex(verts, tri, oi, level, tolerance)
         vbo = self.ctx.buffer(data)
         self._static = (vbo, self._vao(vbo), 3 * n_base)
