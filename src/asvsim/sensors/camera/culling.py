@@ -258,7 +258,7 @@ class DrawList:
         total = int(n.sum())
         if total == 0:
             return np.zeros(0, dtype=np.uint32)
-        offs = np.repeat(3 * self.first - np.r_[0, np.cumsum(n)[:-1]], n)
+        offs = np.repeat(3 * self.first - (np.cumsum(n) - n), n)  # run start minus its start in the output
         return (np.arange(total, dtype=np.int64) + offs).astype(np.uint32)
 
 
@@ -382,10 +382,8 @@ class StaticIndex:
         """
         r = np.asarray(view.rotation_nc, dtype=np.float64)
         cam = np.asarray(view.position_n, dtype=np.float64) @ r
-        ar = np.abs(r)
-        # Column by column (1-D temporaries: (N, 3) ones cost more than the arithmetic here).
-        c = [centre[0] * r[0, k] + centre[1] * r[1, k] + centre[2] * r[2, k] - cam[k] for k in range(3)]
-        e = [ext[0] * ar[0, k] + ext[1] * ar[1, k] + ext[2] * ar[2, k] for k in range(3)]
+        c = r.T @ centre - cam[:, None]  # (3, N) camera-frame centres
+        e = np.abs(r).T @ ext  # (3, N) camera-frame half extents
         th = (view.width / 2.0) / view.focal_px * (1.0 + 1e-4)
         tv = (view.height / 2.0) / view.focal_px * (1.0 + 1e-4)
         x0 = c[0] - e[0]
@@ -420,7 +418,7 @@ class StaticIndex:
         total = int(n.sum())
         if total == 0:
             return none
-        ch = np.arange(total) + np.repeat(a - np.r_[0, np.cumsum(n)[:-1]], n)
+        ch = np.arange(total) + np.repeat(a - (np.cumsum(n) - n), n)
         multi = np.repeat(n > 1, n)  # objects of one chunk were tested whole
         if multi.any():
             sub = ch[multi]
@@ -439,7 +437,9 @@ class StaticIndex:
         ch = ch[np.argsort(self.draw_rank[ch], kind="stable")]
         first, count = self.first[ch], self.count[ch]
         if len(first) > 1:  # merge consecutive runs
-            brk = np.r_[True, first[1:] != first[:-1] + count[:-1]]
+            brk = np.empty(len(first), dtype=bool)
+            brk[0] = True
+            np.not_equal(first[1:], first[:-1] + count[:-1], out=brk[1:])
             starts = np.flatnonzero(brk)
             first, count = first[starts], np.add.reduceat(count, starts)
         return DrawList(first, count)
