@@ -58,7 +58,7 @@ CHUNK_TRIANGLES = 256
 _SPLIT_CAPS_TRIANGLES = 64
 #: Objects with fewer footprint vertices get no coarser levels.
 LOD_MIN_VERTICES = 12
-#: Coarser levels at most (tolerances tol_1 * 4^k).
+#: Coarser levels at most (tolerances LOD_FIRST_TOLERANCE * diagonal * LOD_GROWTH^(k - 1)).
 LOD_MAX_LEVELS = 8
 #: Tolerance of the first coarser level (fraction of the footprint's diagonal) and the growth a level.
 LOD_FIRST_TOLERANCE = 1.0 / 400.0
