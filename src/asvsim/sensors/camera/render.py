@@ -15,6 +15,9 @@ One `render()` call draws one view into a multiple-render-target framebuffer:
 - surface normal (float32, world NED, unit): the geometric normal facing the camera; the water's is
   (0, 0, -1) (waves shade the colour only, the geometry stays a flat plane so depth is exact).
 
+The static mesh is culled per view and far objects drawn at a coarser level of detail
+(`asvsim.sensors.camera.culling`: what is exact, what the level of detail may change).
+
 Camera frame (AirSim convention): x forward (optical axis), y right, z down. Pixel (row i, col j)
 has its centre at image coordinates (u, v) = (j + 0.5, i + 0.5); its ray in the camera frame is
 (1, (u - cx) / f, (v - cy) / f) with cx = W / 2, cy = H / 2 and f = (W / 2) / tan(hfov / 2) (square
@@ -24,16 +27,19 @@ pixels; the FOV is horizontal, as AirSim's FOV_Degrees). Images are returned top
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
+from asvsim.sensors.camera.culling import DrawList, StaticIndex, lod_levels
 from asvsim.world.scene import TriangleMesh
 
 if TYPE_CHECKING:
     import moderngl
+
+    from asvsim.world.scene import SceneObject
 
 
 def _rgb(values: Iterable[float]) -> tuple[float, float, float]:
@@ -207,6 +213,14 @@ void main() {
 )
 
 
+#: Default level-of-detail budget of `Renderer` (pixels): outline errors at most this on screen.
+DEFAULT_LOD_PX: float | None = 1.0
+
+
+#: Static meshes with fewer triangles are drawn whole (choosing chunks would cost more than it saves).
+CULL_MIN_TRIANGLES = 4096
+
+
 class RenderUnavailable(RuntimeError):
     """No OpenGL context could be made on this machine (EGL/Mesa runtime missing)."""
 
@@ -345,6 +359,19 @@ class Renderer:
         cull_back_faces: skip triangles seen from behind (meshes have outward normals), so a camera
             inside a closed solid (its own hull) sees out of it, as a game engine's camera does and
             as the LiDAR's ray caster skips exits; False draws both sides.
+        cull: draw only the chunks of the static mesh that can reach the image (view frustum, far
+            distance, horizontal caps facing away): the image is the same bit for bit
+            (`asvsim.sensors.camera.culling`); False draws every static triangle every frame, as
+            does a static mesh of fewer than `cull_min_triangles` triangles (default
+            `CULL_MIN_TRIANGLES`).
+        lod_px: with `cull`, draw objects the static mesh was given with (`set_static(objects=)`)
+            at a coarser level of detail where its outline error projects to at most this many
+            pixels, and drop objects whose box projects to at most this many; None: full detail
+            only. Changes pixels within that distance of silhouettes (see the culling module).
+        cull_min_triangles: static meshes with fewer triangles are drawn whole.
+
+    Attributes:
+        last_drawn_triangles: static triangles the last `render` drew.
     """
 
     def __init__(
@@ -354,8 +381,23 @@ class Renderer:
         origin_n: np.ndarray | None = None,
         backend: str | None = "egl",
         cull_back_faces: bool = True,
+        cull: bool = True,
+        lod_px: float | None = DEFAULT_LOD_PX,
+        cull_min_triangles: int = CULL_MIN_TRIANGLES,
     ) -> None:
         import moderngl
+
+        if lod_px is not None and not (isinstance(lod_px, float | int) and math.isfinite(lod_px) and lod_px > 0):
+            raise ValueError(f"lod_px must be None or a number of pixels > 0, got {lod_px!r}")
+        self.cull = bool(cull)
+        if not isinstance(cull_min_triangles, int | np.integer) or cull_min_triangles < 0:
+            raise ValueError(f"cull_min_triangles must be an integer >= 0, got {cull_min_triangles!r}")
+        self.cull_min_triangles = int(cull_min_triangles)
+        self.lod_px = None if lod_px is None else float(lod_px)
+        self._index: StaticIndex | None = None
+        self._ibo: moderngl.Buffer | None = None
+        self._ibo_vao: moderngl.VertexArray | None = None
+        self.last_drawn_triangles = 0
 
         for name, val in (("width", width), ("height", height)):
             if not isinstance(val, int | np.integer) or not 1 <= int(val) <= 8192:
@@ -413,22 +455,78 @@ class Renderer:
             self._mesh_prog, [(vbo, "3f 3f 1i 3f", "in_pos", "in_normal", "in_id", "in_albedo")]
         )
 
-    def set_static(self, mesh: TriangleMesh, ids: np.ndarray, albedo: np.ndarray) -> None:
+    def set_static(
+        self,
+        mesh: TriangleMesh,
+        ids: np.ndarray,
+        albedo: np.ndarray,
+        objects: Sequence[SceneObject] | None = None,
+    ) -> None:
         """Upload the static geometry (drawn every frame until replaced).
 
         Args:
             mesh: triangles in world NED.
             ids: (T,) int32 segmentation id per triangle.
             albedo: (T, 3) linear RGB in [0, 1] per triangle.
+            objects: the objects `mesh.object_index` indexes (`Scene.objects` for
+                `Scene.static_mesh()`): their extruded footprints get coarser levels of detail
+                (used with `lod_px`); None: no levels of detail.
         """
+        with self.ctx:  # this renderer's GL context current (another renderer's may be)
+            self._set_static(mesh, ids, albedo, objects)
+
+    def _set_static(
+        self, mesh: TriangleMesh, ids: np.ndarray, albedo: np.ndarray, objects: Sequence[SceneObject] | None
+    ) -> None:
+        for res in (self._ibo_vao, self._ibo):
+            if res is not None:
+                res.release()
+        self._ibo_vao = self._ibo = None
+        self._index = None
         if self._static is not None:
             self._static[1].release()
             self._static[0].release()
             self._static = None
         if len(mesh.triangles) == 0:
             return
-        vbo = self.ctx.buffer(_soup(mesh, ids, albedo, self.origin_n))
-        self._static = (vbo, self._vao(vbo), 3 * len(mesh.triangles))
+        ids = np.asarray(ids, dtype=np.int32)
+        albedo = np.asarray(albedo, dtype=np.float32).reshape(-1, 3)
+        n_base = len(mesh.triangles)
+        data = _soup(mesh, ids, albedo, self.origin_n)
+        n_all = n_base
+        if self.cull and n_base >= self.cull_min_triangles:
+            tri = np.asarray(mesh.triangles, dtype=np.int64)
+            verts = np.asarray(mesh.vertices_n, dtype=np.float64)
+            oi = np.asarray(mesh.object_index, dtype=np.int64)
+            level = np.zeros(n_base, dtype=np.int64)
+            tolerance = None
+            if objects is not None and self.lod_px is not None:
+                lod, lod_level, tolerance = lod_levels(mesh, objects)
+                if len(lod.mesh.triangles):
+                    src = lod.source_triangle
+                    data += _soup(lod.mesh, ids[src], albedo[src], self.origin_n)
+                    tri = np.concatenate([tri, np.asarray(lod.mesh.triangles, dtype=np.int64) + len(verts)])
+                    verts = np.concatenate([verts, np.asarray(lod.mesh.vertices_n, dtype=np.float64)])
+                    oi = np.concatenate([oi, np.asarray(lod.mesh.object_index, dtype=np.int64)])
+                    level = np.concatenate([level, lod_level])
+                    n_all += len(lod.mesh.triangles)
+            self._index = StaticIndex(verts, tri, oi, level, tolerance)
+        vbo = self.ctx.buffer(data)
+        self._static = (vbo, self._vao(vbo), 3 * n_base)
+        if self._index is not None:
+            self._ibo = self.ctx.buffer(reserve=max(4, 12 * n_all))
+            self._ibo_vao = self.ctx.vertex_array(
+                self._mesh_prog,
+                [(vbo, "3f 3f 1i 3f", "in_pos", "in_normal", "in_id", "in_albedo")],
+                index_buffer=self._ibo,
+                index_element_size=4,
+            )
+
+    def static_draw_list(self, view: View) -> DrawList | None:
+        """The static triangles `render(view)` draws (None: every one, culling is off)."""
+        if self._index is None:
+            return None
+        return self._index.select(view, self.cull_back_faces, self.lod_px)
 
     def _set_uniforms(self, view: View, light: Lighting, time_s: float, water_id: int, sky_id: int) -> None:
         r = np.asarray(view.rotation_nc, dtype=np.float64)
@@ -495,6 +593,19 @@ class Renderer:
         Returns:
             `RenderOutput` with the requested arrays (others None), top row first.
         """
+        with self.ctx:  # this renderer's GL context current (another renderer's may be)
+            return self._render(view, dynamic, light, time_s, water_id, sky_id, outputs)
+
+    def _render(
+        self,
+        view: View,
+        dynamic: tuple[TriangleMesh, np.ndarray, np.ndarray] | None,
+        light: Lighting | None,
+        time_s: float,
+        water_id: int,
+        sky_id: int,
+        outputs: tuple[str, ...],
+    ) -> RenderOutput:
         if (view.width, view.height) != (self.width, self.height):
             raise ValueError(
                 f"view size {view.width}x{view.height} differs from the renderer's {self.width}x{self.height}"
@@ -522,7 +633,15 @@ class Renderer:
             ctx.cull_face = "back"
             ctx.enable(moderngl.CULL_FACE)
         if self._static is not None:
-            self._static[1].render(moderngl.TRIANGLES, vertices=self._static[2])
+            if self._index is not None and self._ibo is not None and self._ibo_vao is not None:
+                idx = self._index.select(view, self.cull_back_faces, self.lod_px).vertex_indices()
+                self.last_drawn_triangles = len(idx) // 3
+                if len(idx):
+                    self._ibo.write(idx.tobytes())
+                    self._ibo_vao.render(moderngl.TRIANGLES, vertices=len(idx))
+            else:
+                self.last_drawn_triangles = self._static[2] // 3
+                self._static[1].render(moderngl.TRIANGLES, vertices=self._static[2])
         if dynamic is not None and len(dynamic[0].triangles):
             data = _soup(dynamic[0], dynamic[1], dynamic[2], self.origin_n)
             if self._dyn_vbo is None or self._dyn_vao is None or len(data) > self._dyn_capacity:

@@ -9,9 +9,12 @@ feature records that point at them.
 Geometry: lon/lat degrees (WGS84). Areas: each ring is two edges between two connected nodes.
 Soundings: one isolated node carrying a 3-D multipoint (lon, lat, depth in metres).
 
-The writer writes every record as an insert (RUIN = 1, RVER = 1): an update file (`.001`) made here
-adds features to its base cell (GDAL's reader applies it); deleting or modifying records in an
-update is beyond GDAL's writer.
+GDAL's writer writes every record as an insert (RUIN = 1, RVER = 1). For update files this module
+also writes deletions and modifications of feature records (`delete_feature`, `modify_feature`):
+GDAL writes them as feature records with the target's record id (FRID + FOID, and ATTF with the
+changed attributes for a modification), and `close()` then sets their RUIN (2 delete, 3 modify)
+and RVER (the target's version + 1) in the file itself (`asvsim.world.charts.iso8211.set_versions`:
+fixed-width binary subfields, the records keep their lengths). GDAL's reader applies such updates.
 
 Usage::
 
@@ -148,6 +151,7 @@ class S57CellWriter:
         if not self._ds:
             raise RuntimeError(f"{self.path}: GDAL could not create the cell: {lib.CPLGetLastErrorMsg().decode()}")
         self._rcid = {RCNM_VI: 0, RCNM_VC: 0, RCNM_VE: 0, 100: 0}
+        self._versions: dict[tuple[str, int], tuple[int, int]] = {}
         self._fidn = 0
         self.rcid_base = int(first_record_id) - 1
 
@@ -275,11 +279,47 @@ class S57CellWriter:
             rings += [(self._edge(r[: m + 1], a, b), usag), (self._edge(r[m:], b, a), usag)]
         return self._feature(objl, PRIM_AREA, [(RCNM_VE, e, 1, usag, 255) for e, usag in rings], attrs)
 
+    def delete_feature(self, objl: str, rcid: int, rver: int, prim: int, fidn: int | None = None) -> None:
+        """An update record deleting feature record `rcid` (class `objl`, primitive `prim`), now at `rver`.
+
+        The record written has RVER = rver + 1 and RUIN = 2. `fidn`: its FOID FIDN (default `rcid`:
+        this writer gives feature records FIDN = RCID).
+        """
+        self._update(objl, rcid, rver, prim, fidn, 2, {})
+
+    def modify_feature(self, objl: str, rcid: int, rver: int, prim: int, fidn: int | None = None,
+                       **attrs: Any) -> None:  # fmt: skip
+        """An update record modifying feature record `rcid` (now at version `rver`).
+
+        The given attributes replace the feature's (RVER = rver + 1, RUIN = 3); its geometry stays.
+        """
+        if not attrs:
+            raise ValueError("S-57 writer: modify_feature needs at least one attribute to change")
+        self._update(objl, rcid, rver, prim, fidn, 3, attrs)
+
+    def _update(self, objl: str, rcid: int, rver: int, prim: int, fidn: int | None, ruin: int,
+                attrs: dict[str, Any]) -> None:  # fmt: skip
+        if int(rver) < 1:
+            raise ValueError(f"S-57 writer: rver must be >= 1 (the target's current version), got {rver}")
+        if ("FRID", int(rcid)) in self._versions:
+            raise ValueError(f"S-57 writer: record {rcid} is already updated in this file")
+        self._write(objl, {
+            "RCID": int(rcid), "PRIM": int(prim), "GRUP": 1 if objl in _GROUP1 else 2, "AGEN": self.agency,
+            "FIDN": int(rcid if fidn is None else fidn), "FIDS": 1, **attrs,
+        })  # fmt: skip
+        self._versions[("FRID", int(rcid))] = (int(rver) + 1, ruin)
+
     def close(self) -> None:
-        """Finish the file (GDAL writes it out on close)."""
+        """Finish the file (GDAL writes it out on close), then mark the delete / modify records."""
         if self._ds:
             _gdal().GDALClose(self._ds)
             self._ds = None
+            if self._versions:
+                from asvsim.world.charts.iso8211 import set_versions
+
+                done = set_versions(self.path, self._versions)
+                if done != len(self._versions):
+                    raise RuntimeError(f"{self.path}: marked {done} of {len(self._versions)} update records")
 
     def __enter__(self) -> S57CellWriter:
         return self
@@ -287,6 +327,64 @@ class S57CellWriter:
     def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
                  tb: TracebackType | None) -> None:  # fmt: skip
         self.close()
+
+
+def synthetic_cell(path: str | os.PathLike[str], half_m: float, tiles: int, islands: int, buoys: int,
+                   soundings: int, seed: int, lat0: float = 53.55, lon0: float = 9.95) -> Path:  # fmt: skip
+    """A synthetic approach-like cell over [-half_m, half_m]^2 metres around (lat0, lon0) (benchmarks, tests).
+
+    Seeded (`numpy.random.default_rng(seed)`): `tiles` x `tiles` depth areas (DEPARE, 2..25 m, edges of
+    40 points), `islands` noisy round islands (LNDARE, 300 points, radius 1..3 % of `half_m`) with
+    three buildings (BUISGL) and a pier (SLCONS line) each, `buoys` lateral buoys (BOYLAT, red/green,
+    shapes 1..5) and `soundings` soundings (SOUNDG, 3..30 m).
+    """
+    import math
+
+    import pymap3d
+
+    def ll(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        lat, lon, _ = pymap3d.ned2geodetic(x, y, 0.0, lat0, lon0, 0.0)
+        return np.c_[np.asarray(lon), np.asarray(lat)]
+
+    out = Path(path)
+    rng = np.random.default_rng(seed)
+    step = 2 * half_m / tiles
+    sub = 40
+    with S57CellWriter(out, scale=12000 if half_m > 2000 else 4000) as w:
+        corners = np.array([-half_m, -half_m, half_m, half_m])
+        w.add_area("M_NSYS", ll(corners, np.roll(corners, -1)), MARSYS=1)
+        for i in range(tiles):
+            for j in range(tiles):
+                x0, y0 = -half_m + i * step, -half_m + j * step
+                t = np.linspace(0.0, 1.0, sub, endpoint=False)
+                xs = np.r_[x0 + step * t, np.full(sub, x0 + step), x0 + step - step * t, np.full(sub, x0)]
+                ys = np.r_[np.full(sub, y0), y0 + step * t, np.full(sub, y0 + step), y0 + step - step * t]
+                d1 = float(rng.uniform(2.0, 25.0))
+                w.add_area("DEPARE", ll(xs, ys), DRVAL1=round(d1, 1), DRVAL2=round(d1 + 5.0, 1))
+        centres = rng.uniform(-0.9 * half_m, 0.9 * half_m, (islands, 2))
+        for k, (cx, cy) in enumerate(centres):
+            r0 = float(rng.uniform(0.01, 0.03) * half_m)
+            a = np.linspace(0, 2 * math.pi, 300, endpoint=False)
+            r = r0 * (1.0 + 0.15 * np.sin(3 * a + k) + 0.05 * rng.standard_normal(len(a)))
+            w.add_area("LNDARE", ll(cx + r * np.cos(a), cy + r * np.sin(a)), OBJNAM=f"Island {k}")
+            for _ in range(3):
+                bx, by = cx + rng.uniform(-0.4, 0.4) * r0, cy + rng.uniform(-0.4, 0.4) * r0
+                s = float(rng.uniform(5.0, 15.0))
+                w.add_area("BUISGL", ll(np.array([bx, bx, bx + s, bx + s]), np.array([by, by + s, by + s, by])),
+                           HEIGHT=round(float(rng.uniform(5, 30)), 1))  # fmt: skip
+            w.add_line("SLCONS", ll(np.array([cx + r0 * 1.1, cx + r0 * 1.6]), np.array([cy, cy])), CATSLC=4)
+        pts = rng.uniform(-half_m, half_m, (buoys, 2))
+        for k, (x, y) in enumerate(pts):
+            side = int(rng.integers(1, 3))
+            lon, lat = ll(np.array([x]), np.array([y]))[0]
+            w.add_point("BOYLAT", (lon, lat), BOYSHP=int(rng.integers(1, 6)), CATLAM=side,
+                        COLOUR=["3" if side == 1 else "4"], OBJNAM=f"B{k}")  # fmt: skip
+        per = 1000
+        for k in range(0, soundings, per):
+            n = min(per, soundings - k)
+            xy = rng.uniform(-half_m, half_m, (n, 2))
+            w.add_soundings(np.c_[ll(xy[:, 0], xy[:, 1]), rng.uniform(3.0, 30.0, n).round(1)])
+    return out
 
 
 #: Object classes of S-57 group 1 (skin of the earth); every other class is group 2.
