@@ -56,6 +56,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     b.add_argument("--cache-dir", metavar="DIR", help="cache folder (default $ASVSIM_CACHE_DIR/charts or "
                    "~/.cache/asvsim/charts)")  # fmt: skip
     b.add_argument("--json", action="store_true", help="print the report as JSON (last line)")
+    b.add_argument("--quiet", action="store_true", help="no progress bar (none is drawn in pipes or CI logs)")
     b.add_argument("--plot", metavar="FILE", help="write a PNG top view of the world")
     b.set_defaults(func=run_build)
     p.set_defaults(func=lambda args: (p.print_help(), 2)[1])
@@ -101,11 +102,20 @@ def run_build(args: argparse.Namespace) -> int:
     bbox = _floats(args.bbox, 4, "--bbox", "S,W,N,E") if args.bbox else None
     origin = _floats(args.origin, 2, "--origin", "LAT,LON") if args.origin else None
     opts = ChartOptions(bbox=bbox, origin=origin, bathymetry_cell_m=args.cell, default_depth_m=args.depth)  # type: ignore[arg-type]
+    from asvsim.viz.progress import progress_bar
+    from asvsim.world.charts.build import build_stages
+
     t0 = time.perf_counter()
-    if args.no_cache:
-        world, cached = build_chart_world(args.files, opts), False
-    else:
-        world, cached = load_chart_world(args.files, opts, cache_dir=args.cache_dir)
+    with progress_bar(build_stages(args.files), desc="chart build", unit="stage", quiet=args.quiet) as bar:
+
+        def stage(text: str) -> None:
+            bar.set_postfix_str(text)
+            bar.update(1)
+
+        if args.no_cache:
+            world, cached = build_chart_world(args.files, opts, progress=stage), False
+        else:
+            world, cached = load_chart_world(args.files, opts, cache_dir=args.cache_dir, progress=stage)
     report = {**world.summary(), "cached": cached, "build_s": round(time.perf_counter() - t0, 3)}
     if args.plot:
         plot_world(world, args.plot)

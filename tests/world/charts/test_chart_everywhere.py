@@ -102,3 +102,20 @@ def test_dataset_writer_takes_a_chart_scenario(chart_scenario, tmp_path, capsys)
     cmap = (out / "segmentation_colormap_list.csv").read_text()
     assert "Main quay" in cmap and "West shore" in cmap
     assert np.isfinite(json.loads(capsys.readouterr().out.strip().splitlines()[-1])["frames"])
+
+
+def test_build_reports_each_stage_for_a_progress_bar(harbour_cell, tmp_path):
+    from asvsim.world.charts import ChartOptions, build_chart_world, load_chart_world
+    from asvsim.world.charts.build import build_stages
+
+    stages: list[str] = []
+    build_chart_world([harbour_cell], ChartOptions(origin=(LAT0, LON0)), progress=stages.append)
+    assert len(stages) == build_stages([harbour_cell]) == 3
+    assert stages[0] == f"read {harbour_cell.name}" and stages[1].endswith(" objects")
+    stages.clear()
+    load_chart_world([harbour_cell], ChartOptions(origin=(LAT0, LON0)), cache_dir=tmp_path, progress=stages.append)
+    assert len(stages) == 3
+    stages.clear()
+    world, cached = load_chart_world([harbour_cell], ChartOptions(origin=(LAT0, LON0)), cache_dir=tmp_path,
+                                     progress=stages.append)  # fmt: skip
+    assert cached and stages == []  # a cached world has no build stages

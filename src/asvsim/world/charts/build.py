@@ -32,7 +32,7 @@ features of used classes that had no usable geometry).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -170,19 +170,41 @@ def _clip(f: SourceFeature, rect: Polygon, w: float, s: float, e: float, n: floa
     return out
 
 
-def build_chart_world(paths: Sequence[str | Path], options: ChartOptions | None = None) -> ChartWorld:
-    """Build the world of chart / map files (no cache: see `asvsim.world.charts.cache.load_chart_world`)."""
+def build_stages(paths: Sequence[str | Path]) -> int:
+    """How many times a build of these files calls its `progress` callback: per file, objects, scene."""
+    return len(paths) + 2
+
+
+def read_sources(paths: Sequence[str | Path], progress: Callable[[str], None] | None = None) -> list[SourceData]:
+    """Read every file (calling `progress("read NAME")` after each)."""
+    out = []
+    for p in paths:
+        out.append(read_source(p))
+        if progress is not None:
+            progress(f"read {Path(p).name}")
+    return out
+
+
+def build_chart_world(
+    paths: Sequence[str | Path], options: ChartOptions | None = None, progress: Callable[[str], None] | None = None
+) -> ChartWorld:
+    """Build the world of chart / map files (no cache: see `asvsim.world.charts.cache.load_chart_world`).
+
+    `progress(stage)` is called `build_stages(paths)` times, after each stage (for a progress bar).
+    """
     from asvsim.world.charts.cache import content_hash
 
     opts = options or ChartOptions()
     if not paths:
         raise ValueError("chart: name at least one chart or map file")
     digest = content_hash(paths, opts)
-    sources = [read_source(p) for p in paths]
-    return build_from_sources(sources, opts, digest)
+    sources = read_sources(paths, progress)
+    return build_from_sources(sources, opts, digest, progress)
 
 
-def build_from_sources(sources: Sequence[SourceData], opts: ChartOptions, digest: str) -> ChartWorld:
+def build_from_sources(
+    sources: Sequence[SourceData], opts: ChartOptions, digest: str, progress: Callable[[str], None] | None = None
+) -> ChartWorld:
     """The world of already-read sources (see `build_chart_world`)."""
     names = ", ".join(str(s.path) for s in sources)
     if opts.bbox is not None:
@@ -246,7 +268,11 @@ def build_from_sources(sources: Sequence[SourceData], opts: ChartOptions, digest
     default_depth = opts.default_depth_m or (10.0 if only_osm else M.DEFAULT_DEPTH_M)
     name = opts.name or sources[0].path.stem
     water_n = _box_ring(frame, s, w, n, e)
+    if progress is not None:
+        progress(f"{len(objects)} objects")
     scene, counts = assemble(objects, water_n, name, default_depth, opts.bathymetry_cell_m, skipped)
+    if progress is not None:
+        progress("depth grid and scene")
     files = tuple(str(f) for src in sources for f in src.files)
     meta = dict(scene.metadata)
     meta["chart"] = {

@@ -17,11 +17,11 @@ import hashlib
 import json
 import os
 import pickle
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from asvsim.world.charts.build import ChartOptions, ChartWorld, build_from_sources
-from asvsim.world.charts.reader import detect_format, read_source, s57_update_files
+from asvsim.world.charts.build import ChartOptions, ChartWorld, build_from_sources, read_sources
+from asvsim.world.charts.reader import detect_format, s57_update_files
 
 #: Bumped whenever a change to the builder changes the world made from the same files.
 CACHE_VERSION = "asvsim-chart-v1"
@@ -55,9 +55,13 @@ def default_cache_dir() -> Path:
 
 
 def load_chart_world(
-    paths: Sequence[str | Path], options: ChartOptions | None = None, cache_dir: str | Path | None = None
+    paths: Sequence[str | Path], options: ChartOptions | None = None, cache_dir: str | Path | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> tuple[ChartWorld, bool]:
-    """(world, from_cache): the cached world of these files and options, or a fresh build (then stored)."""
+    """(world, from_cache): the cached world of these files and options, or a fresh build (then stored).
+
+    `progress(stage)` is called after each build stage (`build.build_stages`), not for a cached world.
+    """
     opts = options or ChartOptions()
     if not paths:
         raise ValueError("chart: name at least one chart or map file")
@@ -72,7 +76,7 @@ def load_chart_world(
                 return world, True
         except (OSError, pickle.UnpicklingError, EOFError, AttributeError, ImportError):
             pass  # a stale or damaged entry is rebuilt
-    world = build_from_sources([read_source(p) for p in paths], opts, digest)
+    world = build_from_sources(read_sources(paths, progress), opts, digest, progress)
     world.scene.static_mesh()  # stored with it: a cached world is ready for the sensors
     folder.mkdir(parents=True, exist_ok=True)
     tmp = file.with_suffix(f".tmp{os.getpid()}")

@@ -173,7 +173,7 @@ def check_s57_updates(base: Path, updates: tuple[Path, ...]) -> list[dict[str, A
             raise ChartError(f"{u}: corrupt S-57 update file: {exc}") from None
         if updn and (not updn.isdigit() or int(updn) != n):
             raise ChartError(f"{u}: update number (DSID UPDN) is {updn!r}, the file name says {n}")
-        counts = {"file": u.name, "update": n, "inserted": 0, "deleted": 0, "modified": 0}
+        counts: dict[str, Any] = {"file": u.name, "update": n, "inserted": 0, "deleted": 0, "modified": 0}
         for k in keys:
             rec = f"{what.get(k.rcnm, f'RCNM {k.rcnm}')} record RCID {k.rcid}"
             cur = version.get(k.ident)
@@ -181,7 +181,7 @@ def check_s57_updates(base: Path, updates: tuple[Path, ...]) -> list[dict[str, A
                 if cur is not None:
                     raise ChartError(f"{u}: inserts {rec}, which the cell already has (version {cur})")
                 version[k.ident] = k.rver
-                counts["inserted"] += k.rcnm == 100
+                counts["inserted"] += int(k.rcnm == 100)
             elif k.ruin in (RUIN_DELETE, RUIN_MODIFY):
                 verb = "deletes" if k.ruin == RUIN_DELETE else "modifies"
                 if cur is None:
@@ -191,10 +191,10 @@ def check_s57_updates(base: Path, updates: tuple[Path, ...]) -> list[dict[str, A
                                      f"so the update must have RVER {cur + 1}")  # fmt: skip
                 if k.ruin == RUIN_DELETE:
                     del version[k.ident]
-                    counts["deleted"] += k.rcnm == 100
+                    counts["deleted"] += int(k.rcnm == 100)
                 else:
                     version[k.ident] = k.rver
-                    counts["modified"] += k.rcnm == 100
+                    counts["modified"] += int(k.rcnm == 100)
             else:
                 raise ChartError(f"{u}: {rec} has update instruction RUIN {k.ruin}; S-57 knows 1, 2 and 3")
         out.append(counts)

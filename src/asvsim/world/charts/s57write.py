@@ -254,7 +254,7 @@ class S57CellWriter:
         self._write("IsolatedNode", {"RCNM": RCNM_VI, "RCID": node}, MultiPoint([tuple(p) for p in pts]))
         return self._feature("SOUNDG", PRIM_POINT, [(RCNM_VI, node, 255, 255, 255)], attrs)
 
-    def add_line(self, objl: str, coords: Sequence[Sequence[float]], **attrs: Any) -> int:
+    def add_line(self, objl: str, coords: Sequence[Sequence[float]] | np.ndarray, **attrs: Any) -> int:
         """A line feature along (lon, lat) points."""
         c = np.asarray(coords, dtype=float).reshape(-1, 2)
         if len(c) < 2:
@@ -262,7 +262,7 @@ class S57CellWriter:
         e = self._edge(c, self._node(c[0]), self._node(c[-1]))
         return self._feature(objl, PRIM_LINE, [(RCNM_VE, e, 1, 255, 255)], attrs)
 
-    def add_area(self, objl: str, exterior: Sequence[Sequence[float]],
+    def add_area(self, objl: str, exterior: Sequence[Sequence[float]] | np.ndarray,
                  holes: Sequence[Sequence[Sequence[float]]] = (), **attrs: Any) -> int:  # fmt: skip
         """An area feature: exterior ring and holes of (lon, lat) points (closed or not)."""
         rings = []
