@@ -9,7 +9,8 @@ passed (the cases last as long as the straight run to the goal; the margin leave
 - the own ship sails its route (the case's `own.route_n`, then the goal): a waypoint is passed within
   `goal_radius_lengths` ship lengths or once the ship is past it along its leg;
 - every `plan_period_s`: the planner (`asvsim.planning.colav`) sees the own ship and the targets as
-  ground-truth `ShipTrack`s (AIS-like) and returns a course and speed;
+  ground-truth `ShipTrack`s (AIS-like) or, with `targets_from="radar"`, the targets as ARPA tracks of
+  the own ship's radar (`encounters.radar_targets`), and returns a course and speed;
 - every `control_period_s`: the own ship's autopilot (`asvsim.dynamics.autopilot`) turns them into
   thruster commands, and the world core steps (physics, guided targets, contacts);
 - every `monitor_period_s`: the `RuleMonitor` is updated and a trajectory row is kept (in channel
@@ -46,6 +47,7 @@ from asvsim.colreg.params import REFERENCE_LENGTH_M, ColregParams
 from asvsim.colreg.track import ShipTrack
 from asvsim.dynamics.autopilot import SteeringLayout, autopilot_commands, default_gains, steady_propulsion
 from asvsim.encounters.cases import EncounterCase, ShipSpec, with_target_behaviour
+from asvsim.encounters.radar_targets import RadarTargets, check_target_source, radar_rng
 from asvsim.encounters.targets import colreg_policy, track_of
 from asvsim.encounters.world import case_scene, channel_geometry
 from asvsim.planning.colav import PLANNERS, make_planner
@@ -373,20 +375,31 @@ def run_case(
     keep_trajectory: bool = True,
     target_behaviour: Behaviour | None = None,
     ignore_share: float = 0.0,
+    targets_from: str = "truth",
 ) -> EncounterResult:
     """Sail one case with a planner (one of `PLANNERS`); see the module docstring.
 
     `target_behaviour` (None: the case's) sets every target's behaviour; `ignore_share` is the share
-    of reactive targets that ignore the rules, drawn from the run's seed.
+    of reactive targets that ignore the rules, drawn from the run's seed. `targets_from`: "truth"
+    (ground-truth tracks, AIS-like) or "radar" (ARPA tracks of the own ship's radar, one scan per
+    plan; `encounters.radar_targets`).
     """
     if planner not in PLANNERS:
         raise ValueError(f"planner must be one of {', '.join(PLANNERS)}; got {planner!r}")
+    check_target_source(targets_from)
     case, vessel, cfg = prepare_case(case, seed, own_vessel, config, target_behaviour, ignore_share)
     ep = EncounterEpisode(case, vessel, cfg, params, keep_trajectory)
-    colav = make_planner(planner, max(case.own.speed_mps, 0.1), params, min_steady_speed(vessel))
+    colav = make_planner(planner, max(case.own.speed_mps, 0.1), params, min_steady_speed(vessel),
+                         seed=[seed, case.index, zlib.crc32(case.suite.encode()), 2])  # fmt: skip
     plan_every = max(1, int(round(cfg.plan_period_s / ep.control_dt)))
+    radar = None
+    if targets_from == "radar":
+        radar = RadarTargets(ep.sim, OWN, ep.length, float(ep.sim.core.vessel(0).air_draft_m), params,
+                             radar_rng(seed, case.index, zlib.crc32(case.suite.encode())))  # fmt: skip
     while not ep.done:
         own, targets = ep.tracks()
+        if radar is not None:
+            targets = radar.update(ep.sim)
         cmd = colav.plan(ep.sim.time_s, own, targets, ep.waypoint)
         ep.sail(cmd.course_rad, cmd.speed_mps, plan_every)
     return ep.result(planner, seed)
