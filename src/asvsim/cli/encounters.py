@@ -27,7 +27,8 @@ def _run(args: argparse.Namespace) -> int:
     results = []
     with progress_bar(total=len(cases), desc="encounters", unit="case", quiet=args.quiet or args.json) as bar:
         for case in cases:
-            res = run_case(case, args.planner, args.seed, target_behaviour=args.targets, ignore_share=args.ignore_share)
+            res = run_case(case, args.planner, args.seed, target_behaviour=args.targets, ignore_share=args.ignore_share,
+                           targets_from=args.targets_from)  # fmt: skip
             results.append((case, res))
             bar.update(1)
     if args.trajectory:
@@ -60,7 +61,8 @@ def _bench(args: argparse.Namespace) -> int:
     n = len(bench_jobs(suites, planners, args.seeds))
     with progress_bar(total=n, desc="encounters bench", unit="run", quiet=args.quiet or args.json) as bar:
         rows, wall = timed_bench(suites, planners, args.seeds, workers=args.workers, ray_address=args.ray,
-                                 own_vessel=args.vessel, progress=bar.update)  # fmt: skip
+                                 own_vessel=args.vessel, progress=bar.update,
+                                 targets_from=args.targets_from)  # fmt: skip
     table = summarise(rows)
     for p in table:
         table[p]["wall_s"] = round(wall, 2)
@@ -89,6 +91,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="every target's behaviour (default: the case's); reactive: COLREG-abiding")
     run.add_argument("--ignore-share", type=float, default=0.0,
                      help="share of reactive targets that ignore the rules (seeded), [0, 1]")
+    run.add_argument("--targets-from", default="truth", choices=("truth", "radar"),
+                     help="the planner's targets: ground-truth tracks (AIS-like) or ARPA tracks of the own radar")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object (last line)")
     run.add_argument("--trajectory", default=None, help="write t_s, ship, x_n, y_n, psi_rad rows to this CSV")
     run.add_argument("--plot", default=None, help="write a plot of the tracks with CPA markers (PNG)")
@@ -101,6 +105,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--workers", type=int, default=1, help="worker processes (same result for any number)")
     bench.add_argument("--ray", default=None, metavar="ADDRESS", help="run on a Ray cluster ('local' starts one)")
     bench.add_argument("--vessel", default=None, help="own ship's vessel (cases scaled to it by length)")
+    bench.add_argument("--targets-from", default="truth", choices=("truth", "radar"),
+                       help="the planners' targets: ground truth or ARPA tracks of the own radar (slower)")
     bench.add_argument("--out", default="out/encounters", help="folder for the tables and plots")
     bench.add_argument("--json", action="store_true", help="print the per-planner summary as JSON (last line)")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")

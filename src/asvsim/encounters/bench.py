@@ -22,6 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from asvsim.encounters.harness import run_case
+from asvsim.encounters.radar_targets import check_target_source
 from asvsim.encounters.suites import get_suite
 from asvsim.planning.colav import PLANNERS
 
@@ -46,21 +47,23 @@ def bench_jobs(suites: Sequence[str], planners: Sequence[str], seeds: int) -> li
     return [(s, c.index, p, k) for s in suites for c in get_suite(s) for p in planners for k in range(seeds)]
 
 
-def run_job(job: tuple[str, int, str, int], own_vessel: str | None = None) -> dict[str, Any]:
-    """One run as a table row (JSON-friendly)."""
+def run_job(
+    job: tuple[str, int, str, int], own_vessel: str | None = None, targets_from: str = "truth"
+) -> dict[str, Any]:
+    """One run as a table row (JSON-friendly); `targets_from` as `harness.run_case`."""
     suite, index, planner, seed = job
     case = next(c for c in get_suite(suite) if c.index == index)
     if own_vessel is not None:
         from asvsim.encounters.scaling import scale_case
 
         case = scale_case(case, own_vessel)
-    res = run_case(case, planner, seed, keep_trajectory=False)
+    res = run_case(case, planner, seed, keep_trajectory=False, targets_from=targets_from)
     row = {"suite": suite, **res.summary()}
     row["min_cpa_m"] = None if not math.isfinite(res.min_cpa_m) else row["min_cpa_m"]
     return row
 
 
-def _run_job_star(args: tuple[tuple[str, int, str, int], str | None]) -> dict[str, Any]:
+def _run_job_star(args: tuple[tuple[str, int, str, int], str | None, str]) -> dict[str, Any]:
     return run_job(*args)
 
 
@@ -73,13 +76,15 @@ def run_bench(
     ray_address: str | None = None,
     own_vessel: str | None = None,
     progress: Callable[[int], None] | None = None,
+    targets_from: str = "truth",
 ) -> list[dict[str, Any]]:
-    """Every run's row, in table order (see the module docstring)."""
+    """Every run's row, in table order (see the module docstring); `targets_from`: "truth" or "radar"."""
     jobs = bench_jobs(suites, planners, seeds)
+    check_target_source(targets_from)
     if isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= 256:
         raise ValueError(f"--workers must be an integer in [1, 256], got {workers!r}")
     tick = progress or (lambda n: None)
-    args = [(j, own_vessel) for j in jobs]
+    args = [(j, own_vessel, targets_from) for j in jobs]
     if ray_address is not None:
         from asvsim.datasets.workers import connect_ray
 

@@ -10,8 +10,9 @@ otherwise. The harness calls it once per plan.
 The radar is sized to the encounter (`encounter_radar_cfg`): instrumented range 1.1 x the pair's
 stage-2 range for two ships of the own ship's length (where the rules start to apply; 8.9 km for
 the Mariner), the antenna 2 m above the own hull's air draft (it would otherwise see only its own
-superstructure), the blind zone 0.75 x own length (its own hull), and a coarser scan than the
-defaults (1,024 azimuths, 512 x 512 image) so that a scan costs ~20 ms.
+superstructure), the blind zone 0.75 x own length (its own hull), 4,096 scan azimuths (a ray every
+0.088 deg: 13.6 m apart at the Mariner's 8.9 km, so a 23 m beam seen bow-on is hit; 1,024 miss it
+beyond ~4 km) and a coarser display than the defaults (1,024 PPI azimuth bins, 512 x 512 image).
 
 Limits: the tracks are listed in the order they were confirmed and the planners key their encounter
 memory on that index, so a dropped track shifts the ones confirmed after it; ARPA gives no heading
@@ -47,7 +48,7 @@ def encounter_radar_cfg(length_m: float, air_draft_m: float, params: ColregParam
     """The radar of an own ship of `length_m` (m) and air draft `air_draft_m` (m) (module docstring)."""
     p = (params if params is not None else ColregParams()).scaled(length_m)
     return RadarCfg(
-        name="arpa_radar", range_m=1.1 * p.r_colregs_2_m, min_range_m=0.75 * length_m, scan_azimuths=1024,
+        name="arpa_radar", range_m=1.1 * p.r_colregs_2_m, min_range_m=0.75 * length_m, scan_azimuths=4096,
         n_azimuth_bins=1024, image_size_px=512, mount=SensorMount(p_bs_b=(0.0, 0.0, -(air_draft_m + 2.0))),
     )  # fmt: skip
 

@@ -57,7 +57,7 @@ def test_stand_on_keeps_course_until_it_must_act(planner: str):
 
 
 def test_planner_names_and_bad_values():
-    assert set(PLANNERS) == {"dwa", "sbmpc", "vo", "none"}
+    assert set(PLANNERS) == {"dwa", "sbmpc", "vo", "mppi", "none"}
     with pytest.raises(ValueError, match="planner must be one of"):
         make_planner("rrt", CRUISE)
     with pytest.raises(ValueError, match="cruise_speed_mps"):
