@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 
 import pytest
 
@@ -49,3 +51,17 @@ def test_a_run_with_radar_targets_avoids_the_collision():
 def test_unknown_target_source_is_named():
     with pytest.raises(ValueError, match="targets_from"):
         run_case(get_case("imazu:1"), "none", 0, targets_from="lidar")
+
+
+def test_mppi_runs_are_deterministic_per_seed():
+    case = get_case("imazu:2")
+    a = run_case(case, "mppi", 3)
+    b = run_case(case, "mppi", 3)
+    assert a.trajectory == b.trajectory and a.summary()["rule_scores"] == b.summary()["rule_scores"]
+
+
+def test_cli_rejects_an_unknown_target_source():
+    for action in (["run", "imazu:1"], ["bench"]):
+        cmd = [sys.executable, "-m", "asvsim.cli.main", "encounters", *action, "--targets-from", "sonar"]
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+        assert out.returncode == 2 and "--targets-from" in out.stderr, out.stderr
