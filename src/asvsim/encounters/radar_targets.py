@@ -12,7 +12,8 @@ stage-2 range for two ships of the own ship's length (where the rules start to a
 the Mariner), the antenna 2 m above the own hull's air draft (it would otherwise see only its own
 superstructure), the blind zone 0.75 x own length (its own hull), 4,096 scan azimuths (a ray every
 0.088 deg: 13.6 m apart at the Mariner's 8.9 km, so a 23 m beam seen bow-on is hit; 1,024 miss it
-beyond ~4 km) and a coarser display than the defaults (1,024 PPI azimuth bins, 512 x 512 image).
+beyond ~4 km), only the default scan's channels at or below the horizon (the antenna is above every
+ship; 9 of 16) and a coarser display than the defaults (1,024 PPI azimuth bins, 512 x 512 image).
 
 Limits: the tracks are listed in the order they were confirmed and the planners key their encounter
 memory on that index, so a dropped track shifts the ones confirmed after it; ARPA gives no heading
@@ -22,6 +23,7 @@ or quays become stationary tracks. Units SI, world NED.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Any
 
@@ -32,6 +34,7 @@ from asvsim.colreg.track import ShipTrack
 from asvsim.sensors.frames import SensorMount
 from asvsim.sensors.radar import Radar, RadarCfg
 from asvsim.sensors.radar.arpa import ArpaCfg, ArpaTracker
+from asvsim.sensors.radar.config import DEFAULT_SCAN_ELEVATIONS_DEG
 
 #: where the planners' targets come from: ground truth (AIS-like) or the own ship's radar (ARPA).
 TARGET_SOURCES = ("truth", "radar")
@@ -47,9 +50,11 @@ def check_target_source(name: str) -> str:
 def encounter_radar_cfg(length_m: float, air_draft_m: float, params: ColregParams | None = None) -> RadarCfg:
     """The radar of an own ship of `length_m` (m) and air draft `air_draft_m` (m) (module docstring)."""
     p = (params if params is not None else ColregParams()).scaled(length_m)
+    down = tuple(math.radians(e) for e in DEFAULT_SCAN_ELEVATIONS_DEG if e <= 0.0)
     return RadarCfg(
         name="arpa_radar", range_m=1.1 * p.r_colregs_2_m, min_range_m=0.75 * length_m, scan_azimuths=4096,
-        n_azimuth_bins=1024, image_size_px=512, mount=SensorMount(p_bs_b=(0.0, 0.0, -(air_draft_m + 2.0))),
+        scan_elevations_rad=down, n_azimuth_bins=1024, image_size_px=512,
+        mount=SensorMount(p_bs_b=(0.0, 0.0, -(air_draft_m + 2.0))),
     )  # fmt: skip
 
 
