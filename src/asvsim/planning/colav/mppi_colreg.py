@@ -16,7 +16,8 @@ held for dt, and every plan:
 2. rolls every sequence out with the DWA's motion model (`asvsim.planning.dwa.predict_linear`, the
    PythonRobotics unicycle: psi_k = psi_0 + sum_{j<=k} omega_j dt, p_k = p_0 + sum_{j<=k} v_j dt
    [cos psi_j, sin psi_j]; here with controls that change along the horizon, `rollout`), from the own
-   ship's course over ground; targets move at constant velocity (`prediction.predict_targets`);
+   ship's heading (the autopilot steers the heading to the commanded course, as the DWA's command);
+   targets move at constant velocity (`prediction.predict_targets`);
 3. scores each rollout (terms below) and moves U by the noise weighted with exp(-(S - S_min) / lambda);
    when the updated U scores worse than the best sample, the best sample becomes U (MPPI's weighted
    mean of a port and a starboard evasion can be a straight course into the target);
@@ -47,7 +48,8 @@ Cost of one rollout (targets beyond the pair's stage-2 range are ignored; distan
     head-on, on the target's starboard side;
   * stand-on (Rule 17) until it may act (`roles.stand_on_may_act`), and a ship the bearings alone
     (`classify.sector`) make stand-on while no encounter has started (CPA between r_risk and
-    2 r_risk): only `stand_on_weight` x (mean |course change| / pi + mean |speed change| / cruise)
+    2 r_risk): only `stand_on_weight` x (mean |course change| / pi + mean |speed change| / cruise,
+    the course change from the course at the encounter's start, or from the present heading)
     and the collision and near-miss costs within the first `stand_on_guard_s` of the horizon (the
     stand-on ship keeps a collision course that the give-way ship has to resolve; it acts when
     `stand_on_may_act` says so).
