@@ -63,7 +63,8 @@ def _run(args: argparse.Namespace) -> int:
                 video = EncounterVideoObserver(args.video, fps=args.fps, size=parse_size(args.size))
             try:
                 res = run_case(case, args.planner, args.seed, target_behaviour=args.targets,
-                               ignore_share=args.ignore_share, observer=video)  # fmt: skip
+                               ignore_share=args.ignore_share, observer=video,
+                               targets_from=args.targets_from)  # fmt: skip
             finally:
                 if video is not None:
                     video.close()
@@ -102,7 +103,8 @@ def _bench(args: argparse.Namespace) -> int:
     n = len(bench_jobs(suites, planners, args.seeds))
     with progress_bar(total=n, desc="encounters bench", unit="run", quiet=args.quiet or args.json) as bar:
         rows, wall = timed_bench(suites, planners, args.seeds, workers=args.workers, ray_address=args.ray,
-                                 own_vessel=args.vessel, progress=bar.update)  # fmt: skip
+                                 own_vessel=args.vessel, progress=bar.update,
+                                 targets_from=args.targets_from)  # fmt: skip
     table = summarise(rows)
     for p in table:
         table[p]["wall_s"] = round(wall, 2)
@@ -135,6 +137,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                      help="sail in this scenario's world (a chart world, a port) instead of the case's own")
     run.add_argument("--at", default=None, metavar="X,Y[,DEG]",
                      help="with --world: where the case's centre goes (world NED m) and its rotation (deg)")
+    run.add_argument("--targets-from", default="truth", choices=("truth", "radar"),
+                     help="the planner's targets: ground-truth tracks (AIS-like) or ARPA tracks of the own radar")
     run.add_argument("--json", action="store_true", help="print the result as one JSON object (last line)")
     run.add_argument("--trajectory", default=None, help="write t_s, ship, x_n, y_n, psi_rad rows to this CSV")
     run.add_argument("--plot", default=None, help="write a plot of the tracks with CPA markers (PNG)")
@@ -151,6 +155,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench.add_argument("--workers", type=int, default=1, help="worker processes (same result for any number)")
     bench.add_argument("--ray", default=None, metavar="ADDRESS", help="run on a Ray cluster ('local' starts one)")
     bench.add_argument("--vessel", default=None, help="own ship's vessel (cases scaled to it by length)")
+    bench.add_argument("--targets-from", default="truth", choices=("truth", "radar"),
+                       help="the planners' targets: ground truth or ARPA tracks of the own radar (slower)")
     bench.add_argument("--out", default="out/encounters", help="folder for the tables and plots")
     bench.add_argument("--json", action="store_true", help="print the per-planner summary as JSON (last line)")
     bench.add_argument("--quiet", action="store_true", help="no progress bar")
