@@ -26,9 +26,11 @@ from typing import Any
 
 import numpy as np
 
+from asvsim.viz import foxglove_wire as wire
 from asvsim.viz import palette
-from asvsim.viz.codec import frame_json_text, scene_to_json
-from asvsim.viz.frame import finite_rows
+from asvsim.viz.codec import scene_to_json
+from asvsim.viz.frame_json import FrameText
+from asvsim.viz.kernels import POINT, packed_points
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SceneObject, extrude
 
@@ -36,7 +38,9 @@ from asvsim.world.scene import Scene, SceneObject, extrude
 NED_IN_ENU_XYZW = (math.sqrt(0.5), math.sqrt(0.5), 0.0, 0.0)
 WORLD_FRAME = "world_ned"
 #: One LiDAR point of the point cloud: x, y, z (float32, world NED), semantic class (uint8), padding.
-_POINT = np.dtype([("p", "<f4", 3), ("s", "u1"), ("pad", "u1", 3)])
+_POINT = POINT
+#: Its PackedElementFields: name, byte offset, numeric type.
+CLOUD_FIELDS = (("x", 0, wire.FLOAT32), ("y", 4, wire.FLOAT32), ("z", 8, wire.FLOAT32), ("semantic", 12, wire.UINT8))
 #: Schema names of the JSON topics.
 JSON_SCHEMAS = {"/asvsim/scene": "asvsim.Scene", "/asvsim/frame": "asvsim.Frame"}
 
@@ -46,14 +50,6 @@ def _png(rgb: np.ndarray) -> bytes:
 
     buf = io.BytesIO()
     Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="PNG", compress_level=1)
-    return buf.getvalue()
-
-
-def _jpeg(rgb: np.ndarray, quality: int = 85) -> bytes:
-    from PIL import Image
-
-    buf = io.BytesIO()
-    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="JPEG", quality=quality)
     return buf.getvalue()
 
 
@@ -70,6 +66,7 @@ class McapSink:
     def __init__(self, scene: Scene, path: str | os.PathLike, *, t0_s: float = 0.0, overwrite: bool = False) -> None:
         import foxglove
         from foxglove import channels as ch
+        from foxglove.mcap import MCAPWriteOptions
 
         from asvsim.viz.video import check_writable
 
@@ -79,14 +76,18 @@ class McapSink:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._t0 = float(t0_s)
         self._ctx = foxglove.Context()
-        self._writer: Any = foxglove.open_mcap(self.path, allow_overwrite=overwrite, context=self._ctx)
+        options = MCAPWriteOptions(compression_threads=0)  # zstd on the writing thread: less CPU in all
+        self._writer: Any = foxglove.open_mcap(self.path, allow_overwrite=overwrite, context=self._ctx,
+                                               writer_options=options)  # fmt: skip
         self._ch = ch
         self._fg = foxglove
         self._channels: dict[str, Any] = {}
         self.messages = 0
         self._is_new = NewData()
-        self._colours: dict[palette.RGB, Any] = {}
-        self._cloud_fields: list[Any] | None = None
+        self._style_key: tuple | None = None
+        self._style = np.zeros((0, 4))
+        self._frame_text = FrameText()
+        self._cloud_head = wire.point_cloud_head(WORLD_FRAME, CLOUD_FIELDS, _POINT.itemsize)
         self._write_static(scene)
 
     # ---- channels and messages ---------------------------------------------------------------
@@ -153,76 +154,65 @@ class McapSink:
         self._log("json", "/asvsim/scene", scene_to_json(scene), t)
 
     # ---- one capture ------------------------------------------------------------------------
-    def _colour(self, rgb: palette.RGB) -> Any:
-        """The Foxglove colour of an RGB triple (made once per colour)."""
-        c = self._colours.get(rgb)
+    def _raw(self, name: str, topic: str) -> Any:
+        """The channel of `topic` for protobuf bytes of Foxglove message `name` (its SDK schema)."""
+        c = self._channels.get(topic)
         if c is None:
-            r, g, b = (v / 255.0 for v in rgb)
-            c = self._colours[rgb] = self._fg.messages.Color(r=r, g=g, b=b, a=1.0)
+            c = self._channels[topic] = self._fg.Channel(
+                topic, message_encoding="protobuf", schema=wire.schema(name), context=self._ctx
+            )
         return c
 
+    def _send(self, name: str, topic: str, data: bytes, ns: int) -> None:
+        self._raw(name, topic).base.log(data, ns, None)
+        self.messages += 1
+
+    def _rgba(self, f: Any) -> np.ndarray:
+        """(N, 4) colours in [0, 1] of the frame's hulls (kept while the same hulls are shown)."""
+        style = (f.ego_name, tuple((h.name, int(h.semantic)) for h in f.hulls))
+        if style != self._style_key:
+            rgb = [palette.EGO if h.name == f.ego_name else palette.class_colour(h.semantic) for h in f.hulls]
+            rgba = np.ones((len(rgb), 4))
+            rgba[:, :3] = np.asarray(rgb, float).reshape(-1, 3) / 255.0
+            self._style_key, self._style = style, rgba
+        return self._style
+
     def write(self, capture: Capture) -> None:
-        """Log one capture on every topic that has data."""
-        m = self._fg.messages
+        """Log one capture on every topic that has data (messages built as bytes: `foxglove_wire`)."""
         f = capture.frame
         t = f.time_s
         ns = self._ns(t)
-        stamp = m.Timestamp(sec=ns // 1_000_000_000, nsec=ns % 1_000_000_000)
         ego = f.ego_name
+        x, y, psi = (float(v) for v in f.ego_eta_n[:3])
+        q = (0.0, 0.0, math.sin(psi / 2), math.cos(psi / 2))
+        self._send("FrameTransforms", "/tf", wire.frame_transforms(ns, WORLD_FRAME, ego, (x, y, 0.0), q), ns)
         boxes = capture.boxes
-        cubes = []
-        centres, sizes, headings = boxes.centre_n.tolist(), boxes.size_m.tolist(), boxes.psi_rad.tolist()
-        for k, h in enumerate(f.hulls):
-            colour = self._colour(palette.EGO if h.name == ego else palette.class_colour(h.semantic))
-            (cx, cy, cz), (lx, ly, lz) = centres[k], sizes[k]
-            cubes.append(m.CubePrimitive(pose=self._pose(cx, cy, cz, headings[k]), size=m.Vector3(x=lx, y=ly, z=lz),
-                                         color=colour))  # fmt: skip
-        entities = [m.SceneEntity(timestamp=stamp, frame_id=WORLD_FRAME, id="vessels", cubes=cubes)]
-        x, y, psi = f.ego_eta_n.tolist()
-        transform = m.FrameTransform(timestamp=stamp, parent_frame_id=WORLD_FRAME, child_frame_id=ego,
-                                     translation=m.Vector3(x=x, y=y, z=0.0), rotation=self._yaw(psi))  # fmt: skip
-        self._log("FrameTransforms", "/tf", m.FrameTransforms(transforms=[transform]), t)
-        self._log("SceneUpdate", "/scene/vessels", m.SceneUpdate(entities=entities), t)
-        self._log("PoseInFrame", f"/{ego}/pose", m.PoseInFrame(timestamp=stamp, frame_id=WORLD_FRAME,
-                                                               pose=self._pose(x, y, 0.0, psi)), t)  # fmt: skip
-        if capture.lidar is not None and self._is_new("lidar", capture.lidar):
-            self._log("PointCloud", f"/{ego}/lidar", self._cloud(capture.lidar, stamp), t)
-        radar = capture.radar_picture if self._is_new("radar", capture.radar) else None
-        if radar is not None:
-            img = m.CompressedImage(timestamp=stamp, frame_id=ego, data=_jpeg(radar), format="jpeg")
-            self._log("CompressedImage", f"/{ego}/radar", img, t)
+        cubes = wire.cube_rows(boxes.centre_n, boxes.size_m, boxes.psi_rad, self._rgba(f)) if f.hulls else b""
+        self._send("SceneUpdate", "/scene/vessels", wire.scene_update(ns, WORLD_FRAME, "vessels", cubes), ns)
+        self._send("PoseInFrame", f"/{ego}/pose", wire.pose_in_frame(ns, WORLD_FRAME, (x, y, 0.0), q), ns)
+        lidar = capture.lidar
+        if lidar is not None and self._is_new("lidar", lidar):
+            data = packed_points(np.asarray(lidar.points_n)[0], np.asarray(lidar.semantic)[0])
+            self._send("PointCloud", f"/{ego}/lidar", wire.point_cloud(ns, self._cloud_head, data), ns)
+        if self._is_new("radar", capture.radar):
+            jpeg = capture.radar_jpeg
+            if jpeg is not None:
+                self._send("CompressedImage", f"/{ego}/radar", wire.compressed_image(ns, ego, jpeg, "jpeg"), ns)
         for name, cam in capture.cameras.items():
             if cam.rgb is None or not self._is_new(f"camera/{name}", cam):
                 continue
-            img = m.CompressedImage(timestamp=stamp, frame_id=f"{ego}/{name}", data=_png(cam.rgb), format="png")
-            self._log("CompressedImage", f"/{ego}/camera/{name}", img, t)
+            img = wire.compressed_image(ns, f"{ego}/{name}", _png(cam.rgb), "png")
+            self._send("CompressedImage", f"/{ego}/camera/{name}", img, ns)
         g = capture.gnss
         if g is not None and self._is_new("gnss", g):
-            fix = m.LocationFix(timestamp=stamp, frame_id=ego, latitude=float(np.ravel(g.latitude_deg)[0]),
-                                longitude=float(np.ravel(g.longitude_deg)[0]),
-                                altitude=float(np.ravel(g.altitude_m)[0]))  # fmt: skip
-            self._log("LocationFix", f"/{ego}/gnss", fix, t)
+            fix = wire.location_fix(ns, ego, float(np.ravel(g.latitude_deg)[0]), float(np.ravel(g.longitude_deg)[0]),
+                                    float(np.ravel(g.altitude_m)[0]))  # fmt: skip
+            self._send("LocationFix", f"/{ego}/gnss", fix, ns)
         for text in capture.events:
-            level = m.LogLevel.Warning if text.startswith("collision") else m.LogLevel.Info
-            log = m.Log(timestamp=stamp, level=level, message=text, name="asvsim", file="", line=0)
-            self._log("Log", "/events", log, t)
-        self._log("json", "/asvsim/frame", frame_json_text(f), t)
-
-    def _cloud(self, lidar: Any, stamp: Any) -> Any:
-        m = self._fg.messages
-        pts = np.asarray(lidar.points_n)[0].reshape(-1, 3)
-        sem = np.asarray(lidar.semantic)[0].reshape(-1)
-        ok = finite_rows(pts)
-        rec = np.zeros(int(ok.sum()), dtype=_POINT)
-        rec["p"] = pts[ok]
-        rec["s"] = sem[ok]
-        if self._cloud_fields is None:
-            f32, u8 = m.PackedElementFieldNumericType.Float32, m.PackedElementFieldNumericType.Uint8
-            fields = [m.PackedElementField(name=n, offset=4 * k, type=f32) for k, n in enumerate("xyz")]
-            fields.append(m.PackedElementField(name="semantic", offset=12, type=u8))
-            self._cloud_fields = fields
-        return m.PointCloud(timestamp=stamp, frame_id=WORLD_FRAME, pose=self._pose(), point_stride=16,
-                            fields=self._cloud_fields, data=rec.tobytes())  # fmt: skip
+            level = wire.LOG_WARNING if text.startswith("collision") else wire.LOG_INFO
+            self._send("Log", "/events", wire.log(ns, level, text, "asvsim"), ns)
+        self._channel("json", "/asvsim/frame").base.log(self._frame_text(f).encode("utf-8"), ns, None)
+        self.messages += 1
 
     def close(self) -> None:
         """Finish the file."""

@@ -24,6 +24,7 @@ latest data); what only one kind of sink needs is worked out there, once per sam
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import queue
@@ -36,14 +37,26 @@ from typing import Any, Protocol
 import numpy as np
 
 from asvsim.viz.composite import Compositor
-from asvsim.viz.frame import FrameInputs, HullBoxes, from_simulator, hull_boxes, lidar_points_xy
-from asvsim.viz.panels import radar_rgb
+from asvsim.viz.frame import FrameInputs, HullBoxes, lidar_points_xy
+from asvsim.viz.kernels import hull_boxes, radar_picture
+from asvsim.viz.sampling import FrameSampler
 from asvsim.viz.topdown import View
 from asvsim.viz.video import VideoWriter, check_fps
 from asvsim.world.scene import Scene
 
 #: Longest trail kept, samples.
 TRAIL_FRAMES = 2000
+#: JPEG quality of recorded radar pictures.
+JPEG_QUALITY = 85
+
+
+def jpeg_bytes(rgb: np.ndarray, quality: int = JPEG_QUALITY) -> bytes:
+    """(H, W, 3) uint8 as JPEG (Pillow)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="JPEG", quality=quality)
+    return buf.getvalue()
 
 
 def detail_span_m(length_m: float) -> float:
@@ -79,13 +92,19 @@ class Capture:
 
     @cached_property
     def boxes(self) -> HullBoxes:
-        """Oriented boxes around the frame's hulls (worked out once for all sinks)."""
+        """Oriented boxes around the frame's hulls (`frame.hull_boxes`, worked out once for all sinks)."""
         return hull_boxes(self.frame.hulls)
 
     @cached_property
     def radar_picture(self) -> np.ndarray | None:
-        """The radar display as recordings keep it (`radar_rgb`: RGB uint8), made once for all sinks."""
-        return None if self.frame.radar_image is None else radar_rgb(self.frame.radar_image)
+        """The radar display as recordings keep it (`panels.radar_rgb`: RGB uint8), made once for all sinks."""
+        return None if self.frame.radar_image is None else radar_picture(self.frame.radar_image)
+
+    @cached_property
+    def radar_jpeg(self) -> bytes | None:
+        """`radar_picture` as JPEG (quality `JPEG_QUALITY`), made once for all sinks."""
+        pic = self.radar_picture
+        return None if pic is None else jpeg_bytes(pic)
 
     @cached_property
     def picture(self) -> FrameInputs:
@@ -250,6 +269,7 @@ class RunRecorder:
         self.waypoint_radius_m = max(5.0, float(sim.vessel_params(self.ego).length_m))
         self._waypoint = 0
         self._writer = _Writer(self.sinks) if background and self.sinks else None
+        self._sampler = FrameSampler(sim, self.ego)
 
     def steps_to_next_frame(self) -> int:
         """Physics steps until the next sample is due (at least 1)."""
@@ -309,14 +329,8 @@ class RunRecorder:
             return False
         data = sensor_data(self.sim, self.ego)
         first_rgb = next((c.rgb for c in data["cameras"].values() if c.rgb is not None), None)
-        frame = from_simulator(
-            self.sim,
-            self.ego,
-            waypoints_n=self.waypoints_n,
-            plan_n=plan_n,
-            radar=data["radar"],
-            camera_rgb=first_rgb,
-            notes=notes,
+        frame = self._sampler.frame(
+            waypoints_n=self.waypoints_n, plan_n=plan_n, radar=data["radar"], camera_rgb=first_rgb, notes=notes
         )
         eta = frame.ego_eta_n
         frame = replace(frame, trail_n=self._trail_add(float(eta[0]), float(eta[1])))

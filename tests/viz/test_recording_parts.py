@@ -1,0 +1,129 @@
+"""The parts recordings are built from, against the reference code they stand in for.
+
+Each fast path (compiled kernels, the world-core sampler, the Foxglove messages built as bytes)
+must give the values of the plain code: `frame.from_simulator`, `frame.hull_boxes`,
+`panels.radar_rgb`, the SDK's own Foxglove messages decoded with the Foxglove schemas.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from asvsim.sim import Simulator
+from asvsim.viz import kernels
+from asvsim.viz.frame import finite_rows, from_simulator, hull_boxes
+from asvsim.viz.panels import radar_rgb
+from asvsim.viz.sampling import FrameSampler
+
+
+def assert_frames_equal(got, want) -> None:
+    for f in dataclasses.fields(want):
+        a, b = getattr(got, f.name), getattr(want, f.name)
+        if f.name == "hulls":
+            assert len(a) == len(b)
+            for ha, hb in zip(a, b, strict=True):
+                for g in dataclasses.fields(hb):
+                    va, vb = getattr(ha, g.name), getattr(hb, g.name)
+                    if isinstance(vb, np.ndarray):
+                        np.testing.assert_array_equal(va, vb)
+                    else:
+                        assert va == vb, (hb.name, g.name)
+        elif isinstance(b, np.ndarray) or isinstance(a, np.ndarray):
+            np.testing.assert_array_equal(a, b, err_msg=f.name)
+        else:
+            assert a == b, f.name
+
+
+@pytest.mark.parametrize("scenario", ["port", "lake"])
+def test_the_sampler_gives_from_simulators_frames_while_vessels_move_and_buoys_stay(scenario):
+    sim = Simulator.from_scenario(scenario, seed=0)
+    ego = sim.vessel_names[0]
+    sim.set_controls(ego, 0.9, 0.6)
+    sampler = FrameSampler(sim, ego)
+    plan = np.array([[1.0, 2.0], [3.0, 4.0]])
+    for k in range(6):
+        got = sampler.frame(plan_n=plan, notes={"k": str(k)})
+        want = from_simulator(sim, ego, plan_n=plan, notes={"k": str(k)})
+        assert_frames_equal(got, want)
+        sim.step(40)
+    assert len(got.hulls) == len(sim.dynamic_objects())
+
+
+def test_the_sampler_of_a_stopped_ego_keeps_its_hull_and_follows_a_new_pose():
+    sim = Simulator.from_scenario("port", seed=0)
+    ego = sim.vessel_names[0]
+    sampler = FrameSampler(sim, ego)
+    first = sampler.hulls()
+    assert sampler.hulls()[0] is first[0]  # nothing moved: the same object
+    x, y, psi = sim.vessel_state(ego).eta_n
+    sim.set_pose(ego, x + 5.0, y, psi + 0.5)
+    moved = sampler.hulls()
+    assert moved[0] is not first[0]
+    np.testing.assert_array_equal(moved[0].footprint_n, sim.dynamic_objects()[0].footprint_n)
+
+
+def test_radar_picture_kernel_equals_radar_rgb_on_every_display_shape():
+    rng = np.random.default_rng(5)
+    shapes = (((1024, 1024), 0.02), ((1024, 1024), 0.9), ((512, 512), 0.3), ((300, 200), 0.5),
+              ((1000, 1000), 0.02), ((2048, 1024), 0.05), ((1024, 1024), 0.0))  # fmt: skip
+    for shape, density in shapes:
+        img = np.where(rng.random(shape) < density, rng.uniform(-0.2, 1.3, shape), 0.0).astype(np.float32)
+        img.flat[:4] = (np.nan, np.inf, -np.inf, 1.0)
+        np.testing.assert_array_equal(kernels.radar_picture(img), radar_rgb(img), err_msg=str(shape))
+    rgb = rng.integers(0, 255, (1024, 1024, 3)).astype(np.uint8)
+    np.testing.assert_array_equal(kernels.radar_picture(rgb), radar_rgb(rgb))
+
+
+def test_hull_boxes_kernel_equals_hull_boxes_for_the_port_hulls_and_odd_outlines():
+    from asvsim.world.scene import SceneObject, SemanticClass
+
+    sim = Simulator.from_scenario("port", seed=0)
+    sim.set_controls(sim.vessel_names[0], 0.9, 0.6)
+    odd = (SceneObject(90, "tri", SemanticClass.BUOY, np.array([[0.0, 0.0], [3.0, 1.0], [1.0, 4.0]]), 0.5, 0.2),
+           SceneObject(91, "sq", SemanticClass.PIER, np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]]),
+                       -1.0, 3.0))  # fmt: skip
+    for _ in range(4):
+        hulls = sim.dynamic_objects() + odd
+        got, want = kernels.hull_boxes(hulls), hull_boxes(hulls)
+        np.testing.assert_allclose(got.centre_n, want.centre_n, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got.size_m, want.size_m, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got.psi_rad, want.psi_rad, rtol=0, atol=1e-12)
+        sim.step(60)
+    empty = kernels.hull_boxes(())
+    assert empty.centre_n.shape == (0, 3) and empty.psi_rad.shape == (0,)
+
+
+def test_packed_points_are_the_finite_rows_as_float32_and_class_records():
+    rng = np.random.default_rng(2)
+    pts = rng.normal(0.0, 50.0, (4096, 3))
+    pts[rng.random(4096) < 0.7] = np.nan
+    pts[3, 1], pts[4, 2] = np.inf, -np.inf
+    sem = rng.integers(0, 14, 4096).astype(np.uint8)
+    rec = np.frombuffer(kernels.packed_points(pts, sem), dtype=kernels.POINT)
+    ok = finite_rows(pts)
+    assert len(rec) == ok.sum() and not ok[3] and not ok[4]
+    np.testing.assert_array_equal(rec["p"], pts[ok].astype(np.float32))
+    np.testing.assert_array_equal(rec["s"], sem[ok])
+    assert (rec["pad"] == 0).all()
+    assert kernels.packed_points(np.full((5, 3), np.nan), np.zeros(5, np.uint8)) == b""
+
+
+def test_frame_text_is_codecs_frame_json_text_for_moving_and_kept_hulls():
+    import json
+
+    from asvsim.viz.codec import frame_json_text, frame_to_json
+    from asvsim.viz.frame_json import FrameText
+
+    sim = Simulator.from_scenario("port", seed=0)
+    ego = sim.vessel_names[0]
+    sim.set_controls(ego, 0.9, 0.6)
+    sampler, text = FrameSampler(sim, ego), FrameText(keep=4)  # a small store: entries are dropped too
+    for k in range(8):
+        f = sampler.frame(plan_n=np.array([[0.0, 1.0]]), notes={"n": str(k)})
+        got = text(f)
+        assert got == frame_json_text(f)
+        assert json.loads(got) == frame_to_json(f)
+        sim.step(30)
