@@ -30,7 +30,7 @@ from asvsim.viz import foxglove_wire as wire
 from asvsim.viz import palette
 from asvsim.viz.codec import scene_to_json
 from asvsim.viz.frame_json import FrameText
-from asvsim.viz.kernels import POINT, packed_points
+from asvsim.viz.kernels import POINT
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SceneObject, extrude
 
@@ -41,6 +41,8 @@ WORLD_FRAME = "world_ned"
 _POINT = POINT
 #: Its PackedElementFields: name, byte offset, numeric type.
 CLOUD_FIELDS = (("x", 0, wire.FLOAT32), ("y", 4, wire.FLOAT32), ("z", 8, wire.FLOAT32), ("semantic", 12, wire.UINT8))
+#: Chunk compression of recordings (readers: the `mcap` package, Foxglove, Lichtblick).
+COMPRESSION = "lz4"
 #: Schema names of the JSON topics.
 JSON_SCHEMAS = {"/asvsim/scene": "asvsim.Scene", "/asvsim/frame": "asvsim.Frame"}
 
@@ -61,22 +63,35 @@ class McapSink:
         path: the .mcap file; an existing file is refused unless `overwrite`.
         t0_s: simulation time of the run's start, s (log times count from it).
         overwrite: replace an existing file.
+        compression: of the file's chunks, "lz4", "zstd" (smaller, more CPU) or "none".
     """
 
-    def __init__(self, scene: Scene, path: str | os.PathLike, *, t0_s: float = 0.0, overwrite: bool = False) -> None:
+    def __init__(
+        self,
+        scene: Scene,
+        path: str | os.PathLike,
+        *,
+        t0_s: float = 0.0,
+        overwrite: bool = False,
+        compression: str = COMPRESSION,
+    ) -> None:
         import foxglove
         from foxglove import channels as ch
-        from foxglove.mcap import MCAPWriteOptions
+        from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 
         from asvsim.viz.video import check_writable
 
+        kinds = {"zstd": MCAPCompression.Zstd, "lz4": MCAPCompression.Lz4, "none": None}
+        if compression not in kinds:
+            raise ValueError(f"mcap compression: must be one of {sorted(kinds)}, got {compression!r}")
         self.path = check_writable(path)
         if self.path.exists() and not overwrite:
             raise ValueError(f"mcap path {str(path)!r} exists; choose another file or remove it")
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._t0 = float(t0_s)
         self._ctx = foxglove.Context()
-        options = MCAPWriteOptions(compression_threads=0)  # zstd on the writing thread: less CPU in all
+        # compressed on the writing thread: the SDK's zstd worker threads cost more CPU in all
+        options = MCAPWriteOptions(compression=kinds[compression], compression_threads=0)
         self._writer: Any = foxglove.open_mcap(self.path, allow_overwrite=overwrite, context=self._ctx,
                                                writer_options=options)  # fmt: skip
         self._ch = ch
@@ -192,7 +207,7 @@ class McapSink:
         self._send("PoseInFrame", f"/{ego}/pose", wire.pose_in_frame(ns, WORLD_FRAME, (x, y, 0.0), q), ns)
         lidar = capture.lidar
         if lidar is not None and self._is_new("lidar", lidar):
-            data = packed_points(np.asarray(lidar.points_n)[0], np.asarray(lidar.semantic)[0])
+            data = capture.lidar_packed or b""
             self._send("PointCloud", f"/{ego}/lidar", wire.point_cloud(ns, self._cloud_head, data), ns)
         if self._is_new("radar", capture.radar):
             jpeg = capture.radar_jpeg

@@ -38,7 +38,7 @@ import numpy as np
 
 from asvsim.viz.composite import Compositor
 from asvsim.viz.frame import FrameInputs, HullBoxes, lidar_points_xy
-from asvsim.viz.kernels import hull_boxes, radar_picture
+from asvsim.viz.kernels import hull_boxes, packed_points, radar_picture
 from asvsim.viz.sampling import FrameSampler
 from asvsim.viz.topdown import View
 from asvsim.viz.video import VideoWriter, check_fps
@@ -99,6 +99,13 @@ class Capture:
     def radar_picture(self) -> np.ndarray | None:
         """The radar display as recordings keep it (`panels.radar_rgb`: RGB uint8), made once for all sinks."""
         return None if self.frame.radar_image is None else radar_picture(self.frame.radar_image)
+
+    @cached_property
+    def lidar_packed(self) -> bytes | None:
+        """The finite returns of `lidar` (first vessel) as `kernels.POINT` records, made once for all sinks."""
+        if self.lidar is None:
+            return None
+        return packed_points(np.asarray(self.lidar.points_n)[0], np.asarray(self.lidar.semantic)[0])
 
     @cached_property
     def radar_jpeg(self) -> bytes | None:

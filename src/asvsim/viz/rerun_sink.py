@@ -41,7 +41,7 @@ from typing import Any
 import numpy as np
 
 from asvsim.viz import palette
-from asvsim.viz.frame import finite_rows
+from asvsim.viz.kernels import POINT
 from asvsim.viz.recorder import Capture, NewData
 from asvsim.world.scene import Scene, SemanticClass
 
@@ -247,14 +247,13 @@ class RerunSink:
             )  # fmt: skip
         self._captures += 1
         if f.trail_n is not None and len(f.trail_n) > 1 and self._captures % TRAIL_EVERY == 1:
-            trail = np.c_[f.trail_n, np.zeros(len(f.trail_n))]
-            self._log(f"world/{ego}/trail", rr.LineStrips3D([trail], colors=[palette.TRAIL]))
+            trail = np.zeros((1, len(f.trail_n), 3))  # one strip as a (1, T, 3) array: the SDK's fast path
+            trail[0, :, :2] = f.trail_n
+            self._log(f"world/{ego}/trail", rr.LineStrips3D(trail, colors=[palette.TRAIL]))
         if self._is_new("lidar", capture.lidar):
-            pts = np.asarray(capture.lidar.points_n)[0].reshape(-1, 3)
-            sem = np.asarray(capture.lidar.semantic)[0].reshape(-1)
-            ok = finite_rows(pts)
+            rec = np.frombuffer(capture.lidar_packed or b"", dtype=POINT)  # the finite returns, float32
             self._columns(f"world/{ego}/lidar", rr.Points3D, {"radii": LIDAR_RADIUS_M}).add(
-                t, positions=pts[ok].astype(np.float32), class_ids=sem[ok].astype(np.uint16)
+                t, positions=rec["p"], class_ids=rec["s"].astype(np.uint16)
             )
         radar = capture.radar_picture if self._is_new("radar", capture.radar) else None
         if radar is not None:
