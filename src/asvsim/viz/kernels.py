@@ -142,39 +142,17 @@ def _boxes(
     return centre, size, psi
 
 
-#: Boxes of hull objects seen lately, by the object (held, so that its id is not reused while kept).
-_KEPT: dict[int, tuple[SceneObject, np.ndarray]] = {}
-_KEPT_SIZE = 256
-
-
 def hull_boxes(hulls: Sequence[SceneObject]) -> HullBoxes:
-    """`frame.hull_boxes(hulls)` in one compiled pass (the same boxes to rounding).
-
-    The box of a hull object seen lately is kept (a recording's sampler hands the same object for a
-    hull that did not move), so only new objects are worked out.
-    """
+    """`frame.hull_boxes(hulls)` in one compiled pass over all outlines (the same boxes to rounding)."""
     n = len(hulls)
-    rows = np.empty((n, 7))
-    todo = []
-    for k, h in enumerate(hulls):
-        hit = _KEPT.get(id(h))
-        if hit is not None and hit[0] is h:
-            rows[k] = hit[1]
-        else:
-            todo.append(k)
-    if todo:
-        fps = [np.asarray(hulls[k].footprint_n, float).reshape(-1, 2) for k in todo]
-        start = np.zeros(len(todo) + 1, np.int64)
-        np.cumsum([len(f) for f in fps], out=start[1:])
-        z = np.array([(float(hulls[k].z_top), float(hulls[k].z_bottom)) for k in todo]).reshape(-1, 2)
-        centre, size, psi = _boxes(np.concatenate(fps), start, z)
-        new = np.c_[centre, size, psi]
-        rows[todo] = new
-        if len(_KEPT) + len(todo) > _KEPT_SIZE:
-            _KEPT.clear()
-        for j, k in enumerate(todo):
-            _KEPT[id(hulls[k])] = (hulls[k], new[j])
-    return HullBoxes(rows[:, 0:3], rows[:, 3:6], rows[:, 6])
+    if n == 0:
+        return HullBoxes(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
+    fps = [h.footprint_n for h in hulls]
+    start = np.zeros(n + 1, np.int64)
+    np.cumsum([len(f) for f in fps], out=start[1:])
+    z = np.array([(h.z_top, h.z_bottom) for h in hulls], float)
+    centre, size, psi = _boxes(np.concatenate(fps).astype(float, copy=False).reshape(-1, 2), start, z)
+    return HullBoxes(centre, size, psi)
 
 
 @njit(cache=True, nogil=True)
