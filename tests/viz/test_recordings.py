@@ -296,3 +296,55 @@ def test_frame_json_text_is_the_frame_json_value_also_when_its_hulls_repeat():
         f = from_simulator(sim)
         assert json.loads(frame_json_text(f)) == frame_to_json(f)
         sim.step(50)
+
+
+def test_mcap_bulk_built_messages_hold_the_captures_arrays(rich_run):
+    """Transforms, cubes (pose, size, colour), point clouds and frames, decoded with the file's schemas."""
+    import json
+    import math
+
+    from asvsim.viz import palette
+    from asvsim.viz.codec import frame_to_json
+    from asvsim.viz.frame import hull_boxes
+
+    tmp, sim, keep = rich_run
+    ego = sim.vessel_names[0]
+    caps = keep.captures
+    got: dict[str, list] = {}
+    with open(tmp / "run.mcap", "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        for _s, channel, msg, decoded in reader.iter_decoded_messages(
+            topics=["/tf", "/scene/vessels", f"/{ego}/lidar"]
+        ):
+            got.setdefault(channel.topic, []).append((msg.log_time, decoded))
+        fh.seek(0)
+        frames = [json.loads(msg.data) for _s, _c, msg in make_reader(fh).iter_messages(topics=["/asvsim/frame"])]
+    for (ns, tf), cap in zip(got["/tf"], caps, strict=True):
+        (t,) = tf.transforms
+        x, y, psi = cap.frame.ego_eta_n
+        assert ns == int(round(cap.frame.time_s * 1e9)) and (t.timestamp.seconds * 10**9 + t.timestamp.nanos) == ns
+        assert (t.parent_frame_id, t.child_frame_id) == ("world_ned", ego)
+        assert (t.translation.x, t.translation.y, t.translation.z) == (x, y, 0.0)
+        assert (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w) == (0.0, 0.0, math.sin(psi / 2),
+                                                                            math.cos(psi / 2))  # fmt: skip
+    for (_, upd), cap in zip(got["/scene/vessels"], caps, strict=True):
+        want = hull_boxes(cap.frame.hulls)
+        cubes = upd.entities[0].cubes
+        assert len(cubes) == len(cap.frame.hulls)
+        np.testing.assert_allclose([(c.size.x, c.size.y, c.size.z) for c in cubes], want.size_m, rtol=0, atol=1e-12)
+        np.testing.assert_allclose([(c.pose.orientation.z, c.pose.orientation.w) for c in cubes],
+                                   np.c_[np.sin(want.psi_rad / 2), np.cos(want.psi_rad / 2)], rtol=0, atol=1e-12)
+        colours = [palette.EGO if h.name == ego else palette.class_colour(h.semantic) for h in cap.frame.hulls]
+        np.testing.assert_array_equal([(c.color.r, c.color.g, c.color.b, c.color.a) for c in cubes],
+                                      [(r / 255, g / 255, b / 255, 1.0) for r, g, b in colours])  # fmt: skip
+    new_scans = [c for k, c in enumerate(caps) if c.lidar is not None and (k == 0 or c.lidar is not caps[k - 1].lidar)]
+    assert len(got[f"/{ego}/lidar"]) == len(new_scans)
+    for (_, cloud), cap in zip(got[f"/{ego}/lidar"], new_scans, strict=True):
+        pts = np.asarray(cap.lidar.points_n)[0].reshape(-1, 3)
+        ok = np.isfinite(pts).all(axis=1)
+        rec = np.frombuffer(cloud.data, dtype=[("p", "<f4", 3), ("s", "u1"), ("pad", "u1", 3)])
+        np.testing.assert_array_equal(rec["p"], pts[ok].astype(np.float32))
+        np.testing.assert_array_equal(rec["s"], np.asarray(cap.lidar.semantic)[0].reshape(-1)[ok])
+    assert len(frames) == len(caps)
+    for d, cap in zip(frames, caps, strict=True):
+        assert d == frame_to_json(cap.frame)
