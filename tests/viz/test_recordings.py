@@ -348,3 +348,24 @@ def test_mcap_bulk_built_messages_hold_the_captures_arrays(rich_run):
     assert len(frames) == len(caps)
     for d, cap in zip(frames, caps, strict=True):
         assert d == frame_to_json(cap.frame)
+
+
+def test_rrd_trail_and_lidar_classes_are_the_captures(rich_run):
+    from asvsim.viz.rerun_sink import TRAIL_EVERY
+
+    tmp, sim, keep = rich_run
+    ego = sim.vessel_names[0]
+    caps = keep.captures
+    rrd = tmp / "run.rrd"
+    trails = rrd_rows(rrd, f"/world/{ego}/trail", "LineStrips3D:strips")
+    logged = [c for k, c in enumerate(caps) if k % TRAIL_EVERY == 0 and len(c.frame.trail_n) > 1]
+    assert [t for t, _ in trails] == pytest.approx([c.frame.time_s for c in logged], abs=1e-9)
+    for (_, strips), cap in zip(trails, logged, strict=True):
+        (strip,) = strips
+        np.testing.assert_allclose(np.asarray(strip), np.c_[cap.frame.trail_n, np.zeros(len(cap.frame.trail_n))],
+                                   rtol=0, atol=1e-4)  # float32 in the file
+    classes = rrd_rows(rrd, f"/world/{ego}/lidar", "Points3D:class_ids")
+    new_scans = [c for k, c in enumerate(caps) if c.lidar is not None and (k == 0 or c.lidar is not caps[k - 1].lidar)]
+    for (_, got), cap in zip(classes, new_scans, strict=True):
+        pts = np.asarray(cap.lidar.points_n)[0].reshape(-1, 3)
+        np.testing.assert_array_equal(got, np.asarray(cap.lidar.semantic)[0].reshape(-1)[np.isfinite(pts).all(axis=1)])

@@ -99,7 +99,7 @@ class McapSink:
         self._channels: dict[str, Any] = {}
         self.messages = 0
         self._is_new = NewData()
-        self._style_key: tuple | None = None
+        self._style_key: np.ndarray | None = None
         self._style = np.zeros((0, 4))
         self._frame_text = FrameText()
         self._cloud_head = wire.point_cloud_head(WORLD_FRAME, CLOUD_FIELDS, _POINT.itemsize)
@@ -182,14 +182,13 @@ class McapSink:
         self._raw(name, topic).base.log(data, ns, None)
         self.messages += 1
 
-    def _rgba(self, f: Any) -> np.ndarray:
-        """(N, 4) colours in [0, 1] of the frame's hulls (kept while the same hulls are shown)."""
-        style = (f.ego_name, tuple((h.name, int(h.semantic)) for h in f.hulls))
-        if style != self._style_key:
-            rgb = [palette.EGO if h.name == f.ego_name else palette.class_colour(h.semantic) for h in f.hulls]
-            rgba = np.ones((len(rgb), 4))
-            rgba[:, :3] = np.asarray(rgb, float).reshape(-1, 3) / 255.0
-            self._style_key, self._style = style, rgba
+    def _rgba(self, capture: Capture) -> np.ndarray:
+        """(N, 4) colours in [0, 1] of the capture's hulls (kept while the style is the same)."""
+        colours = capture.hull_style[0]
+        if colours is not self._style_key:
+            rgba = np.ones((len(colours), 4))
+            rgba[:, :3] = colours / 255.0
+            self._style_key, self._style = colours, rgba
         return self._style
 
     def write(self, capture: Capture) -> None:
@@ -202,7 +201,7 @@ class McapSink:
         q = (0.0, 0.0, math.sin(psi / 2), math.cos(psi / 2))
         self._send("FrameTransforms", "/tf", wire.frame_transforms(ns, WORLD_FRAME, ego, (x, y, 0.0), q), ns)
         boxes = capture.boxes
-        cubes = wire.cube_rows(boxes.centre_n, boxes.size_m, boxes.psi_rad, self._rgba(f)) if f.hulls else b""
+        cubes = wire.cube_rows(boxes.centre_n, boxes.size_m, boxes.psi_rad, self._rgba(capture)) if f.hulls else b""
         self._send("SceneUpdate", "/scene/vessels", wire.scene_update(ns, WORLD_FRAME, "vessels", cubes), ns)
         self._send("PoseInFrame", f"/{ego}/pose", wire.pose_in_frame(ns, WORLD_FRAME, (x, y, 0.0), q), ns)
         lidar = capture.lidar

@@ -36,6 +36,7 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from asvsim.viz import palette
 from asvsim.viz.composite import Compositor
 from asvsim.viz.frame import FrameInputs, HullBoxes, lidar_points_xy
 from asvsim.viz.kernels import hull_boxes, packed_points, radar_picture
@@ -96,6 +97,14 @@ class Capture:
         return hull_boxes(self.frame.hulls)
 
     @cached_property
+    def hull_style(self) -> tuple[np.ndarray, list[str]]:
+        """(N, 3) uint8 colours (the ego's, else its class's) and names of the frame's hulls.
+
+        The same objects while the same hulls are shown (sinks may keep what they derive from them).
+        """
+        return hull_style(self.frame.ego_name, self.frame.hulls)
+
+    @cached_property
     def radar_picture(self) -> np.ndarray | None:
         """The radar display as recordings keep it (`panels.radar_rgb`: RGB uint8), made once for all sinks."""
         return None if self.frame.radar_image is None else radar_picture(self.frame.radar_image)
@@ -119,6 +128,23 @@ class Capture:
         if self.frame.lidar_points_n is not None or self.lidar is None:
             return self.frame
         return replace(self.frame, lidar_points_n=lidar_points_xy(self.lidar))
+
+
+#: The last hull style: (ego, names, classes) -> (colours, names).
+_STYLE: list[Any] = [None, (np.zeros((0, 3), np.uint8), [])]
+
+
+def hull_style(ego: str, hulls: Sequence[Any]) -> tuple[np.ndarray, list[str]]:
+    """(N, 3) uint8 map colours and the names of `hulls` (the ego in `palette.EGO`); the last kept."""
+    names = [h.name for h in hulls]
+    key = (ego, names, [h.semantic for h in hulls])
+    last_key, last = _STYLE
+    if key == last_key:
+        return last
+    colours = [palette.EGO if n == ego else palette.class_colour(h.semantic) for n, h in zip(names, hulls, strict=True)]
+    style = (np.asarray(colours, np.uint8).reshape(-1, 3), names)
+    _STYLE[:] = [key, style]
+    return style
 
 
 class NewData:

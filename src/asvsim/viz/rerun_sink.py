@@ -27,7 +27,7 @@ Everything is logged on the `sim_time` timeline (simulation seconds). Entity pat
 
 Per-sample data (vessel boxes, LiDAR returns, the plots) are collected and sent in columns
 (`send_columns`) every `batch` samples, at the first sample `FLUSH_S` wall seconds after the last
-send, and at `close`: a live viewer sees them at most about half a second late. Images, the trail
+send, and at `close`: a live viewer sees them at most about a second late. Images, the trail
 and events are logged as they come.
 """
 
@@ -50,7 +50,7 @@ TRAIL_EVERY = 10
 #: Most samples collected before they are sent in columns.
 BATCH = 100
 #: Longest wall time collected samples wait before they are sent, s (what a live viewer lags by).
-FLUSH_S = 0.5
+FLUSH_S = 1.0
 #: Radius of the LiDAR points in the viewer, m.
 LIDAR_RADIUS_M = 0.15
 
@@ -154,10 +154,8 @@ class RerunSink:
         self._plot_names: set[str] = set()
         self._captures = 0
         self._pending: dict[str, _Columns] = {}
-        self._style_key: tuple | None = None
         self._now = 0.0
         self._time_at: float | None = None
-        self._style: tuple[np.ndarray, list[str]] = (np.zeros((0, 3), np.uint8), [])
         self._waiting = 0
         self._sent_at = time.monotonic()
         self._static_classes = [int(o.semantic) for o in scene.objects]
@@ -207,14 +205,6 @@ class RerunSink:
             self._pending[entity] = _Columns(archetype, unit, finish)
         return self._pending[entity]
 
-    def _hull_style(self, f: Any) -> tuple[np.ndarray, list[str]]:
-        """Colours (N, 3) and labels of the frame's hulls (kept while the same hulls are shown)."""
-        key = (f.ego_name, tuple((h.name, int(h.semantic)) for h in f.hulls))
-        if key != self._style_key:
-            colours = [palette.EGO if h.name == f.ego_name else palette.class_colour(h.semantic) for h in f.hulls]
-            self._style_key, self._style = key, (np.array(colours, np.uint8), [h.name for h in f.hulls])
-        return self._style
-
     def _log(self, entity: str, archetype: Any) -> None:
         """`rec.log` at the current sample's time (the timeline is set once per sample, when needed)."""
         if self._time_at != self._now:
@@ -240,7 +230,7 @@ class RerunSink:
         self._now = t
         if f.hulls:
             boxes = capture.boxes
-            colours, labels = self._hull_style(f)
+            colours, labels = capture.hull_style
             self._columns("world/vessels", rr.Boxes3D, {"fill_mode": "solid"}, _boxes_from_headings).add(
                 t, centers=boxes.centre_n, half_sizes=0.5 * boxes.size_m, psi=boxes.psi_rad, colors=colours,
                 labels=labels,
