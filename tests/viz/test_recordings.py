@@ -369,3 +369,41 @@ def test_rrd_trail_and_lidar_classes_are_the_captures(rich_run):
     for (_, got), cap in zip(classes, new_scans, strict=True):
         pts = np.asarray(cap.lidar.points_n)[0].reshape(-1, 3)
         np.testing.assert_array_equal(got, np.asarray(cap.lidar.semantic)[0].reshape(-1)[np.isfinite(pts).all(axis=1)])
+
+
+def test_mcap_camera_gnss_and_events_hold_the_captures_values(rich_run):
+    import io
+
+    from PIL import Image
+
+    tmp, sim, keep = rich_run
+    ego = sim.vessel_names[0]
+    caps = keep.captures
+    cams = sorted({name for c in caps for name in c.cameras})
+    topics = [f"/{ego}/camera/{name}" for name in cams] + [f"/{ego}/gnss", "/events"]
+    with open(tmp / "run.mcap", "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        got: dict[str, list] = {}
+        for _s, channel, msg, decoded in reader.iter_decoded_messages(topics=topics):
+            got.setdefault(channel.topic, []).append((msg.log_time, decoded))
+    assert cams
+    for name in cams:
+        images = got[f"/{ego}/camera/{name}"]
+        shots = [c for k, c in enumerate(caps) if name in c.cameras
+                 and (k == 0 or caps[k - 1].cameras.get(name) is not c.cameras[name])]  # fmt: skip
+        assert len(images) == len(shots)
+        for (ns, img), cap in zip(images, shots, strict=True):
+            assert img.format == "png" and img.frame_id == f"{ego}/{name}" and ns == round(cap.frame.time_s * 1e9)
+            np.testing.assert_array_equal(np.asarray(Image.open(io.BytesIO(img.data)).convert("RGB")),
+                                          cap.cameras[name].rgb)  # lossless
+    fixes = got[f"/{ego}/gnss"]
+    seen = [c.gnss for k, c in enumerate(caps) if c.gnss is not None and (k == 0 or c.gnss is not caps[k - 1].gnss)]
+    assert len(fixes) == len(seen)
+    for (_, fix), g in zip(fixes, seen, strict=True):
+        assert (fix.latitude, fix.longitude, fix.altitude) == (float(np.ravel(g.latitude_deg)[0]),
+                                                               float(np.ravel(g.longitude_deg)[0]),
+                                                               float(np.ravel(g.altitude_m)[0]))  # fmt: skip
+    texts = [(ns, log.message, log.name, log.level) for ns, log in got["/events"]]
+    want = [(round(c.frame.time_s * 1e9), e, "asvsim", 3 if e.startswith("collision") else 2) for c in caps
+            for e in c.events]  # fmt: skip
+    assert texts == want and ("waypoint 0 reached" in [t for _, t, _, _ in texts])

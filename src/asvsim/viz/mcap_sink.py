@@ -14,6 +14,12 @@ Topics (log times are simulation time in nanoseconds from the run's start):
     /events               foxglove.Log              collisions (warning), waypoints reached and other events (info)
     /asvsim/scene         JSON                      the map as `asvsim.viz.codec.scene_to_json`, once
     /asvsim/frame         JSON                      each frame as `asvsim.viz.codec.frame_to_json` (for replay)
+
+The messages written once are the SDK's message objects; the per-sample ones are built as protobuf
+bytes from arrays and templates (`asvsim.viz.foxglove_wire`) and logged on channels with the SDK's
+schemas for those messages, so a reader sees the same schemas and decodes the same values. The
+LiDAR records, hull boxes, hull colours and the radar picture and its JPEG are made once per sample
+for all sinks (`Capture`). Chunks are LZ4-compressed on the writing thread by default (`compression`).
 """
 
 from __future__ import annotations
