@@ -50,6 +50,8 @@ def test_the_sampler_gives_from_simulators_frames_while_vessels_move_and_buoys_s
         assert_frames_equal(got, want)
         sim.step(40)
     assert len(got.hulls) == len(sim.dynamic_objects())
+    with_trail = sampler.frame(trail=lambda x, y: np.array([[x, y]]))
+    np.testing.assert_array_equal(with_trail.trail_n, [sim.vessel_state(ego).eta_n[:2]])
 
 
 def test_the_sampler_of_a_stopped_ego_keeps_its_hull_and_follows_a_new_pose():

@@ -17,9 +17,11 @@ the cross-track error to the current leg and "waypoint k reached" events, and `e
 any other event for the next sample. The recorder reads the simulator through its public API only
 and changes nothing in it.
 
-Cost: the recording loop itself only gathers the sample (poses, hulls, references to the sensors'
-latest data); what only one kind of sink needs is worked out there, once per sample
-(`Capture.picture`, `Capture.boxes`, `Capture.radar_picture`), on the writer thread.
+Cost: the recording loop itself only gathers the sample (`asvsim.viz.sampling.FrameSampler`: poses
+and hulls read from the world core, unmoved hulls kept; references to the sensors' latest data);
+what the sinks need is worked out there, once per sample for all of them (`Capture.picture`,
+`boxes`, `hull_style`, `lidar_packed`, `radar_picture`, `radar_jpeg`), on the writer thread, the
+array work in compiled passes that release the GIL (`asvsim.viz.kernels`).
 """
 
 from __future__ import annotations
@@ -362,11 +364,9 @@ class RunRecorder:
             return False
         data = sensor_data(self.sim, self.ego)
         first_rgb = next((c.rgb for c in data["cameras"].values() if c.rgb is not None), None)
-        frame = self._sampler.frame(
-            waypoints_n=self.waypoints_n, plan_n=plan_n, radar=data["radar"], camera_rgb=first_rgb, notes=notes
-        )
+        frame = self._sampler.frame(waypoints_n=self.waypoints_n, plan_n=plan_n, radar=data["radar"],
+                                    camera_rgb=first_rgb, notes=notes, trail=self._trail_add)  # fmt: skip
         eta = frame.ego_eta_n
-        frame = replace(frame, trail_n=self._trail_add(float(eta[0]), float(eta[1])))
         series = {str(k): float(v) for k, v in (values or {}).items()}
         events = self._pending + self._waypoint_events(eta, series)
         self._pending = []

@@ -12,7 +12,8 @@ world core is sampled with `from_simulator`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -75,12 +76,17 @@ class FrameSampler:
         radar: Any = None,
         camera_rgb: np.ndarray | None = None,
         notes: Mapping[str, str] | None = None,
+        trail: Callable[[float, float], np.ndarray] | None = None,
     ) -> FrameInputs:
-        """`from_simulator(sim, ego, waypoints_n=..., plan_n=..., radar=..., camera_rgb=..., notes=...)`."""
+        """`from_simulator(sim, ego, waypoints_n=..., plan_n=..., radar=..., camera_rgb=..., notes=...)`.
+
+        `trail(x_n, y_n)` of the ego's position, if given, makes the frame's `trail_n`.
+        """
         core, sim = self._core, self.sim
         if core is None:
-            return from_simulator(sim, self.ego, waypoints_n=waypoints_n, plan_n=plan_n, radar=radar,
-                                  camera_rgb=camera_rgb, notes=notes)  # fmt: skip
+            f = from_simulator(sim, self.ego, waypoints_n=waypoints_n, plan_n=plan_n, radar=radar,
+                               camera_rgb=camera_rgb, notes=notes)  # fmt: skip
+            return f if trail is None else replace(f, trail_n=trail(float(f.ego_eta_n[0]), float(f.ego_eta_n[1])))
         s = self._slot
         vs = core.vessel(s)
         dyn = vs.dyn
@@ -92,13 +98,15 @@ class FrameSampler:
         goal = getattr(sim, "goal_n", None)
         if waypoints_n is None and goal is not None:
             waypoints_n = np.asarray(goal, float).reshape(-1, 2)
+        eta = x[0, 0:3].copy()
         return FrameInputs(
             time_s=float(sim.time_s),
             ego_name=self.ego,
-            ego_eta_n=x[0, 0:3].copy(),
+            ego_eta_n=eta,
             ego_nu_b=nu,
             hulls=self.hulls(),
             commands=commands,
+            trail_n=None if trail is None else trail(float(eta[0]), float(eta[1])),
             waypoints_n=waypoints_n,
             radar_image=radar_display(radar),
             camera_rgb=camera_rgb,
