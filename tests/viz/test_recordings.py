@@ -296,3 +296,114 @@ def test_frame_json_text_is_the_frame_json_value_also_when_its_hulls_repeat():
         f = from_simulator(sim)
         assert json.loads(frame_json_text(f)) == frame_to_json(f)
         sim.step(50)
+
+
+def test_mcap_bulk_built_messages_hold_the_captures_arrays(rich_run):
+    """Transforms, cubes (pose, size, colour), point clouds and frames, decoded with the file's schemas."""
+    import json
+    import math
+
+    from asvsim.viz import palette
+    from asvsim.viz.codec import frame_to_json
+    from asvsim.viz.frame import hull_boxes
+
+    tmp, sim, keep = rich_run
+    ego = sim.vessel_names[0]
+    caps = keep.captures
+    got: dict[str, list] = {}
+    with open(tmp / "run.mcap", "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        for _s, channel, msg, decoded in reader.iter_decoded_messages(
+            topics=["/tf", "/scene/vessels", f"/{ego}/lidar"]
+        ):
+            got.setdefault(channel.topic, []).append((msg.log_time, decoded))
+        fh.seek(0)
+        frames = [json.loads(msg.data) for _s, _c, msg in make_reader(fh).iter_messages(topics=["/asvsim/frame"])]
+    for (ns, tf), cap in zip(got["/tf"], caps, strict=True):
+        (t,) = tf.transforms
+        x, y, psi = cap.frame.ego_eta_n
+        assert ns == int(round(cap.frame.time_s * 1e9)) and (t.timestamp.seconds * 10**9 + t.timestamp.nanos) == ns
+        assert (t.parent_frame_id, t.child_frame_id) == ("world_ned", ego)
+        assert (t.translation.x, t.translation.y, t.translation.z) == (x, y, 0.0)
+        assert (t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w) == (0.0, 0.0, math.sin(psi / 2),
+                                                                            math.cos(psi / 2))  # fmt: skip
+    for (_, upd), cap in zip(got["/scene/vessels"], caps, strict=True):
+        want = hull_boxes(cap.frame.hulls)
+        cubes = upd.entities[0].cubes
+        assert len(cubes) == len(cap.frame.hulls)
+        np.testing.assert_allclose([(c.size.x, c.size.y, c.size.z) for c in cubes], want.size_m, rtol=0, atol=1e-12)
+        np.testing.assert_allclose([(c.pose.orientation.z, c.pose.orientation.w) for c in cubes],
+                                   np.c_[np.sin(want.psi_rad / 2), np.cos(want.psi_rad / 2)], rtol=0, atol=1e-12)
+        colours = [palette.EGO if h.name == ego else palette.class_colour(h.semantic) for h in cap.frame.hulls]
+        np.testing.assert_array_equal([(c.color.r, c.color.g, c.color.b, c.color.a) for c in cubes],
+                                      [(r / 255, g / 255, b / 255, 1.0) for r, g, b in colours])  # fmt: skip
+    new_scans = [c for k, c in enumerate(caps) if c.lidar is not None and (k == 0 or c.lidar is not caps[k - 1].lidar)]
+    assert len(got[f"/{ego}/lidar"]) == len(new_scans)
+    for (_, cloud), cap in zip(got[f"/{ego}/lidar"], new_scans, strict=True):
+        pts = np.asarray(cap.lidar.points_n)[0].reshape(-1, 3)
+        ok = np.isfinite(pts).all(axis=1)
+        rec = np.frombuffer(cloud.data, dtype=[("p", "<f4", 3), ("s", "u1"), ("pad", "u1", 3)])
+        np.testing.assert_array_equal(rec["p"], pts[ok].astype(np.float32))
+        np.testing.assert_array_equal(rec["s"], np.asarray(cap.lidar.semantic)[0].reshape(-1)[ok])
+    assert len(frames) == len(caps)
+    for d, cap in zip(frames, caps, strict=True):
+        assert d == frame_to_json(cap.frame)
+
+
+def test_rrd_trail_and_lidar_classes_are_the_captures(rich_run):
+    from asvsim.viz.rerun_sink import TRAIL_EVERY
+
+    tmp, sim, keep = rich_run
+    ego = sim.vessel_names[0]
+    caps = keep.captures
+    rrd = tmp / "run.rrd"
+    trails = rrd_rows(rrd, f"/world/{ego}/trail", "LineStrips3D:strips")
+    logged = [c for k, c in enumerate(caps) if k % TRAIL_EVERY == 0 and len(c.frame.trail_n) > 1]
+    assert [t for t, _ in trails] == pytest.approx([c.frame.time_s for c in logged], abs=1e-9)
+    for (_, strips), cap in zip(trails, logged, strict=True):
+        (strip,) = strips
+        np.testing.assert_allclose(np.asarray(strip), np.c_[cap.frame.trail_n, np.zeros(len(cap.frame.trail_n))],
+                                   rtol=0, atol=1e-4)  # float32 in the file
+    classes = rrd_rows(rrd, f"/world/{ego}/lidar", "Points3D:class_ids")
+    new_scans = [c for k, c in enumerate(caps) if c.lidar is not None and (k == 0 or c.lidar is not caps[k - 1].lidar)]
+    for (_, got), cap in zip(classes, new_scans, strict=True):
+        pts = np.asarray(cap.lidar.points_n)[0].reshape(-1, 3)
+        np.testing.assert_array_equal(got, np.asarray(cap.lidar.semantic)[0].reshape(-1)[np.isfinite(pts).all(axis=1)])
+
+
+def test_mcap_camera_gnss_and_events_hold_the_captures_values(rich_run):
+    import io
+
+    from PIL import Image
+
+    tmp, sim, keep = rich_run
+    ego = sim.vessel_names[0]
+    caps = keep.captures
+    cams = sorted({name for c in caps for name in c.cameras})
+    topics = [f"/{ego}/camera/{name}" for name in cams] + [f"/{ego}/gnss", "/events"]
+    with open(tmp / "run.mcap", "rb") as fh:
+        reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        got: dict[str, list] = {}
+        for _s, channel, msg, decoded in reader.iter_decoded_messages(topics=topics):
+            got.setdefault(channel.topic, []).append((msg.log_time, decoded))
+    assert cams
+    for name in cams:
+        images = got[f"/{ego}/camera/{name}"]
+        shots = [c for k, c in enumerate(caps) if name in c.cameras
+                 and (k == 0 or caps[k - 1].cameras.get(name) is not c.cameras[name])]  # fmt: skip
+        assert len(images) == len(shots)
+        for (ns, img), cap in zip(images, shots, strict=True):
+            assert img.format == "png" and img.frame_id == f"{ego}/{name}" and ns == round(cap.frame.time_s * 1e9)
+            np.testing.assert_array_equal(np.asarray(Image.open(io.BytesIO(img.data)).convert("RGB")),
+                                          cap.cameras[name].rgb)  # lossless
+    fixes = got[f"/{ego}/gnss"]
+    seen = [c.gnss for k, c in enumerate(caps) if c.gnss is not None and (k == 0 or c.gnss is not caps[k - 1].gnss)]
+    assert len(fixes) == len(seen)
+    for (_, fix), g in zip(fixes, seen, strict=True):
+        assert (fix.latitude, fix.longitude, fix.altitude) == (float(np.ravel(g.latitude_deg)[0]),
+                                                               float(np.ravel(g.longitude_deg)[0]),
+                                                               float(np.ravel(g.altitude_m)[0]))  # fmt: skip
+    texts = [(ns, log.message, log.name, log.level) for ns, log in got["/events"]]
+    want = [(round(c.frame.time_s * 1e9), e, "asvsim", 3 if e.startswith("collision") else 2) for c in caps
+            for e in c.events]  # fmt: skip
+    assert texts == want and ("waypoint 0 reached" in [t for _, t, _, _ in texts])

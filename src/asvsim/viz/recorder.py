@@ -17,13 +17,16 @@ the cross-track error to the current leg and "waypoint k reached" events, and `e
 any other event for the next sample. The recorder reads the simulator through its public API only
 and changes nothing in it.
 
-Cost: the recording loop itself only gathers the sample (poses, hulls, references to the sensors'
-latest data); what only one kind of sink needs is worked out there, once per sample
-(`Capture.picture`, `Capture.boxes`, `Capture.radar_picture`), on the writer thread.
+Cost: the recording loop itself only gathers the sample (`asvsim.viz.sampling.FrameSampler`: poses
+and hulls read from the world core, unmoved hulls kept; references to the sensors' latest data);
+what the sinks need is worked out there, once per sample for all of them (`Capture.picture`,
+`boxes`, `hull_style`, `lidar_packed`, `radar_picture`, `radar_jpeg`), on the writer thread, the
+array work in compiled passes that release the GIL (`asvsim.viz.kernels`).
 """
 
 from __future__ import annotations
 
+import io
 import math
 import os
 import queue
@@ -35,15 +38,28 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from asvsim.viz import palette
 from asvsim.viz.composite import Compositor
-from asvsim.viz.frame import FrameInputs, HullBoxes, from_simulator, hull_boxes, lidar_points_xy
-from asvsim.viz.panels import radar_rgb
+from asvsim.viz.frame import FrameInputs, HullBoxes, lidar_points_xy
+from asvsim.viz.kernels import hull_boxes, packed_points, radar_picture
+from asvsim.viz.sampling import FrameSampler
 from asvsim.viz.topdown import View
 from asvsim.viz.video import VideoWriter, check_fps
 from asvsim.world.scene import Scene
 
 #: Longest trail kept, samples.
 TRAIL_FRAMES = 2000
+#: JPEG quality of recorded radar pictures.
+JPEG_QUALITY = 85
+
+
+def jpeg_bytes(rgb: np.ndarray, quality: int = JPEG_QUALITY) -> bytes:
+    """(H, W, 3) uint8 as JPEG (Pillow)."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(np.ascontiguousarray(rgb)).save(buf, format="JPEG", quality=quality)
+    return buf.getvalue()
 
 
 def detail_span_m(length_m: float) -> float:
@@ -79,13 +95,34 @@ class Capture:
 
     @cached_property
     def boxes(self) -> HullBoxes:
-        """Oriented boxes around the frame's hulls (worked out once for all sinks)."""
+        """Oriented boxes around the frame's hulls (`frame.hull_boxes`, worked out once for all sinks)."""
         return hull_boxes(self.frame.hulls)
 
     @cached_property
+    def hull_style(self) -> tuple[np.ndarray, list[str]]:
+        """(N, 3) uint8 colours (the ego's, else its class's) and names of the frame's hulls.
+
+        The same objects while the same hulls are shown (sinks may keep what they derive from them).
+        """
+        return hull_style(self.frame.ego_name, self.frame.hulls)
+
+    @cached_property
     def radar_picture(self) -> np.ndarray | None:
-        """The radar display as recordings keep it (`radar_rgb`: RGB uint8), made once for all sinks."""
-        return None if self.frame.radar_image is None else radar_rgb(self.frame.radar_image)
+        """The radar display as recordings keep it (`panels.radar_rgb`: RGB uint8), made once for all sinks."""
+        return None if self.frame.radar_image is None else radar_picture(self.frame.radar_image)
+
+    @cached_property
+    def lidar_packed(self) -> bytes | None:
+        """The finite returns of `lidar` (first vessel) as `kernels.POINT` records, made once for all sinks."""
+        if self.lidar is None:
+            return None
+        return packed_points(np.asarray(self.lidar.points_n)[0], np.asarray(self.lidar.semantic)[0])
+
+    @cached_property
+    def radar_jpeg(self) -> bytes | None:
+        """`radar_picture` as JPEG (quality `JPEG_QUALITY`), made once for all sinks."""
+        pic = self.radar_picture
+        return None if pic is None else jpeg_bytes(pic)
 
     @cached_property
     def picture(self) -> FrameInputs:
@@ -93,6 +130,23 @@ class Capture:
         if self.frame.lidar_points_n is not None or self.lidar is None:
             return self.frame
         return replace(self.frame, lidar_points_n=lidar_points_xy(self.lidar))
+
+
+#: The last hull style: (ego, names, classes) -> (colours, names).
+_STYLE: list[Any] = [None, (np.zeros((0, 3), np.uint8), [])]
+
+
+def hull_style(ego: str, hulls: Sequence[Any]) -> tuple[np.ndarray, list[str]]:
+    """(N, 3) uint8 map colours and the names of `hulls` (the ego in `palette.EGO`); the last kept."""
+    names = [h.name for h in hulls]
+    key = (ego, names, [h.semantic for h in hulls])
+    last_key, last = _STYLE
+    if key == last_key:
+        return last
+    colours = [palette.EGO if n == ego else palette.class_colour(h.semantic) for n, h in zip(names, hulls, strict=True)]
+    style = (np.asarray(colours, np.uint8).reshape(-1, 3), names)
+    _STYLE[:] = [key, style]
+    return style
 
 
 class NewData:
@@ -250,6 +304,7 @@ class RunRecorder:
         self.waypoint_radius_m = max(5.0, float(sim.vessel_params(self.ego).length_m))
         self._waypoint = 0
         self._writer = _Writer(self.sinks) if background and self.sinks else None
+        self._sampler = FrameSampler(sim, self.ego)
 
     def steps_to_next_frame(self) -> int:
         """Physics steps until the next sample is due (at least 1)."""
@@ -309,17 +364,9 @@ class RunRecorder:
             return False
         data = sensor_data(self.sim, self.ego)
         first_rgb = next((c.rgb for c in data["cameras"].values() if c.rgb is not None), None)
-        frame = from_simulator(
-            self.sim,
-            self.ego,
-            waypoints_n=self.waypoints_n,
-            plan_n=plan_n,
-            radar=data["radar"],
-            camera_rgb=first_rgb,
-            notes=notes,
-        )
+        frame = self._sampler.frame(waypoints_n=self.waypoints_n, plan_n=plan_n, radar=data["radar"],
+                                    camera_rgb=first_rgb, notes=notes, trail=self._trail_add)  # fmt: skip
         eta = frame.ego_eta_n
-        frame = replace(frame, trail_n=self._trail_add(float(eta[0]), float(eta[1])))
         series = {str(k): float(v) for k, v in (values or {}).items()}
         events = self._pending + self._waypoint_events(eta, series)
         self._pending = []
