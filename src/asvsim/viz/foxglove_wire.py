@@ -125,7 +125,7 @@ class Template:
         merged: list[bytes | None] = []
         for p in layout:
             if p is not None and merged and merged[-1] is not None:
-                merged[-1] = merged[-1] + p  # type: ignore[operator]
+                merged[-1] = merged[-1] + p
             else:
                 merged.append(p)
         self.slots = sum(p is None for p in merged)
