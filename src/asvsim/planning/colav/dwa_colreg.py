@@ -44,9 +44,10 @@ from asvsim.colreg.geometry import wrap_pi
 from asvsim.colreg.params import REFERENCE_LENGTH_M, ColregParams
 from asvsim.colreg.track import ShipTrack
 from asvsim.planning.colav.base import ColavCommand, check_fields, target_arrays
+from asvsim.planning.colav.prediction import predict_turn_and_hold
 from asvsim.planning.colav.roles import RoleMemory, stand_on_may_act
 from asvsim.planning.colav.vo import min_distance
-from asvsim.planning.dwa import DWAConfig, dynamic_window, predict_linear
+from asvsim.planning.dwa import DWAConfig, dynamic_window
 
 
 @dataclass(frozen=True)
@@ -71,12 +72,21 @@ class ColregDWAConfig:
     ahead_weight: float = 4.0
     stand_on_weight: float = 5.0
     apparent_weight: float = 1.0
+    hold_weight: float = 0.3
+    fast_turn_factor: float = 0.6
+    steerage_margin: float = 0.3
+    fallback_band: float = 0.05
 
     def __post_init__(self) -> None:
         check_fields(self, ("cruise_speed_mps", "horizon_s", "dt_s", "turn_radius_lengths", "accel_time_s",
                             "yaw_accel_time_s", "cpa_horizon_s"),
                      ("min_speed_mps", "goal_weight", "speed_weight", "obstacle_weight", "cpa_weight", "port_weight",
-                      "ahead_weight", "stand_on_weight", "apparent_weight"))  # fmt: skip
+                      "ahead_weight", "stand_on_weight", "apparent_weight", "hold_weight",
+                      "fallback_band"))  # fmt: skip
+        for name in ("fast_turn_factor", "steerage_margin"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v <= 1.0:
+                raise ValueError(f"{name} must be a number in (0, 1], got {v!r}")
         for name in ("n_speeds", "n_yaw_rates"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or not 2 <= v <= 200:
@@ -94,11 +104,13 @@ class ColregDWAPlanner:
     def __post_init__(self) -> None:
         self.memory = RoleMemory(self.params)
         self.yaw_rate = 0.0
+        self.last_course: float | None = None
 
     def reset(self) -> None:
-        """Forget roles and the last yaw rate."""
+        """Forget roles, the last yaw rate and the last command."""
         self.memory.reset()
         self.yaw_rate = 0.0
+        self.last_course = None
 
     def dwa_config(self, length_m: float) -> DWAConfig:
         """The DWA window of a ship of `length_m` (m), times scaled by sqrt(L / 50 m)."""
@@ -118,7 +130,7 @@ class ColregDWAPlanner:
         )  # fmt: skip
 
     def plan(self, t_s: float, own: ShipTrack, targets: Sequence[ShipTrack], goal_n: np.ndarray) -> ColavCommand:
-        """The cheapest candidate as a course and speed (see the module docstring)."""
+        """The cheapest clear candidate as a course and speed (see the module docstring)."""
         c = self.config
         cfg = self.dwa_config(own.length_m)
         v_lo, v_hi, w_lo, w_hi = dynamic_window(own.sog, self.yaw_rate, cfg)
@@ -127,54 +139,69 @@ class ColregDWAPlanner:
         yaw_rates = np.linspace(w_lo, w_hi, c.n_yaw_rates)
         if w_lo < 0.0 < w_hi:
             yaw_rates = np.unique(np.concatenate([yaw_rates, [0.0]]))
-        eta = np.array([own.x_n, own.y_n, own.psi])
-        pred = predict_linear(eta, speeds, yaw_rates, cfg)
+        times = (np.arange(cfg.n_steps) + 1) * cfg.dt_s
+        change = yaw_rates * times[-1]  # the commanded heading change of each candidate
+        radius = c.turn_radius_lengths * own.length_m
+        v_min = min(c.min_speed_mps, c.cruise_speed_mps)
+        x_n, y_n, psi = predict_turn_and_hold(own, speeds, change, times, radius, cfg.max_accel_mps2, v_min,
+                                              c.steerage_margin)  # fmt: skip
+        # the same commands turning faster (the ship's real radius is smaller than the planned one)
+        x_f, y_f, _ = predict_turn_and_hold(own, speeds, change, times, c.fast_turn_factor * radius,
+                                            cfg.max_accel_mps2, v_min, c.steerage_margin)  # fmt: skip
         nv, nw = len(speeds), len(yaw_rates)
-        psi_end = np.broadcast_to(pred.psi[..., -1], (nv, nw))
-        x_end, y_end = pred.x_n[..., -1], pred.y_e[..., -1]
+        course = np.broadcast_to(own.psi + change[None, :], (nv, nw))  # the command of each candidate
+        psi_end = psi[..., -1]
+        x_end, y_end = x_n[..., -1], y_n[..., -1]
         bearing = np.arctan2(goal_n[1] - y_end, goal_n[0] - x_end)
         cost = c.goal_weight * np.abs(wrap_pi(bearing - psi_end)) / math.pi
         cost = cost + c.speed_weight * (c.cruise_speed_mps - speeds[:, None]) / c.cruise_speed_mps
+        if self.last_course is not None:  # hysteresis: keep the manoeuvre chosen before
+            cost = cost + c.hold_weight * np.abs(wrap_pi(course - self.last_course)) / math.pi
         roles = self.memory.update(own, targets)
         p_t, v_t, _ = target_arrays(targets)
-        times = (np.arange(cfg.n_steps) + 1) * cfg.dt_s
         v_end = np.stack([speeds[:, None] * np.cos(psi_end), speeds[:, None] * np.sin(psi_end)], axis=-1)
-        turn = wrap_pi(psi_end - own.psi)
-        clearance = np.full(cost.shape, np.inf)  # smallest predicted range over r_nm, per candidate
+        v_end = np.broadcast_to(v_end, (nv, nw, 2))
+        turn = wrap_pi(course - own.psi)
+        clearance = np.full(cost.shape, np.inf)  # smallest predicted range over the pair's r_min, per candidate
         for i, tgt in enumerate(targets):
             if not self.memory.in_range(own, tgt):
                 continue
             pp = self.memory.pair_params(own, tgt)
             tx = p_t[i, 0] + v_t[i, 0] * times
             ty = p_t[i, 1] + v_t[i, 1] * times
-            d_min = np.hypot(pred.x_n - tx, pred.y_e - ty).min(axis=-1)
-            clearance = np.minimum(clearance, d_min / pp.r_nm_m)
+            d_min = np.minimum(np.hypot(x_n - tx, y_n - ty).min(axis=-1), np.hypot(x_f - tx, y_f - ty).min(axis=-1))
+            clearance = np.minimum(clearance, d_min / pp.r_min_m)
             role = roles[i]
             if role.stand_on and not stand_on_may_act(own, tgt, pp):
-                change = np.abs(turn) / math.pi + np.abs(speeds[:, None] - own.sog) / c.cruise_speed_mps
-                cost = cost + np.where(d_min > pp.r_nm_m, c.stand_on_weight * change, np.inf)
+                dv = np.abs(speeds[:, None] - own.sog) / c.cruise_speed_mps
+                cost = cost + c.stand_on_weight * (np.abs(wrap_pi(course - self.memory.start_course.get(i, own.cog)))
+                                                   / math.pi + dv)  # fmt: skip
                 continue
-            cost = cost + np.where(d_min > pp.r_nm_m, c.obstacle_weight * pp.r_pref_m / np.maximum(d_min, 1e-6), np.inf)
+            cost = cost + c.obstacle_weight * pp.r_pref_m / np.maximum(d_min, 1e-6)
             d_end = np.stack([p_t[i, 0] + v_t[i, 0] * times[-1] - x_end, p_t[i, 1] + v_t[i, 1] * times[-1] - y_end], -1)
             w_end = v_end - v_t[i]
             cpa = min_distance(d_end, w_end, np.asarray(c.cpa_horizon_s * math.sqrt(pp.length_m / REFERENCE_LENGTH_M)))
             cost = cost + c.cpa_weight * np.maximum(0.0, 1.0 - cpa / pp.r_pref_m)
-            change = wrap_pi(psi_end - self.memory.start_course.get(i, own.cog))
+            alter = wrap_pi(course - self.memory.start_course.get(i, own.cog))
             if role is Encounter.SAFE:
                 # no encounter (no risk yet): alterations to starboard are preferred
                 cost = cost + 0.1 * c.port_weight * ((turn < -math.radians(2.0)) & (cpa < 2 * pp.r_pref_m))
             if role.give_way:
-                small = (np.abs(change) > math.radians(2.0)) & (np.abs(change) < pp.delta_course_app_rad)
+                small = (np.abs(alter) > math.radians(2.0)) & (np.abs(alter) < pp.delta_course_app_rad)
                 cost = cost + c.apparent_weight * (small & (speeds[:, None] > 0.5 * c.cruise_speed_mps))
             if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY, Encounter.CROSSING_STAND_ON):
                 # Rules 14, 15 and 17(c): no alteration to port (for a ship on own port side, in 17(c))
-                cost = cost + c.port_weight * (change < -math.radians(2.0))
+                cost = cost + c.port_weight * (alter < -math.radians(2.0))
             if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY):
                 passes_starboard = (d_end[..., 0] * w_end[..., 1] - d_end[..., 1] * w_end[..., 0]) < 0.0
                 cost = cost + c.ahead_weight * (passes_starboard & (cpa < 2 * pp.r_pref_m))
-        flat = int(np.argmin(cost))
-        if not np.isfinite(cost.reshape(-1)[flat]):  # every candidate comes within r_nm: the one that stays farthest
-            flat = int(np.argmax(clearance))
+        clear = clearance >= 1.0
+        if clear.any():
+            flat = int(np.argmin(np.where(clear, cost, np.inf)))
+        else:  # no candidate keeps r_min: the cheapest of those that come (nearly) as far as the best
+            best = float(clearance.max())
+            flat = int(np.argmin(np.where(clearance >= best - c.fallback_band, cost, np.inf)))
         iv, iw = np.unravel_index(flat, cost.shape)
         self.yaw_rate = float(yaw_rates[iw])
-        return ColavCommand(float(psi_end[iv, iw]), float(speeds[iv]))
+        self.last_course = float(course[iv, iw])
+        return ColavCommand(self.last_course, float(speeds[iv]))

@@ -1,8 +1,10 @@
-"""Straight-line predictions for COLAV planners: own ship under a course/speed change, targets at constant velocity.
+"""Predictions for COLAV planners: own ship under a course/speed change, targets at constant velocity.
 
-The own ship turns from its course over ground towards the new course at a bounded rate
-(`turn_rate_rad_s`) and takes the new speed at once; targets keep their velocity. Frames world
-NED, m, s, rad.
+`predict_own`: the own ship turns from its course over ground towards the new course at a bounded
+rate (`turn_rate_rad_s`) and takes the new speed at once. `predict_turn_and_hold`: a grid of speed
+x heading-change commands, the speed changing at a bounded rate and the turn rate that of a turning
+radius, slower near the ship's slowest steady speed (`steerage`). Targets keep their velocity
+(`predict_targets`). Frames world NED, m, s, rad.
 """
 
 from __future__ import annotations
@@ -36,3 +38,58 @@ def predict_own(
 def predict_targets(p: np.ndarray, v: np.ndarray, times_s: np.ndarray) -> np.ndarray:
     """Positions (T, N, 2) m of T targets (positions p (T, 2) m, velocities v (T, 2) m/s) at N times."""
     return p[:, None, :] + v[:, None, :] * np.asarray(times_s)[None, :, None]
+
+
+def steerage(speeds_mps: np.ndarray, min_speed_mps: float, margin: float) -> np.ndarray:
+    """Share (0..1) of the full turn rate a ship keeps at these speeds (m/s), near its slowest steady speed.
+
+    1 at or above (1 + margin) x min_speed_mps, falling linearly to 0 at min_speed_mps (all 1 when
+    min_speed_mps is 0). The Mariner model loses steerage there: at half its service speed (its
+    slowest steady speed) a full-rudder turn stalls and drifts back, at 0.58 U0 it turns at under half
+    the rate it has at 0.66 U0 (`planning.colav.dwa_colreg` gives the measurement).
+    """
+    v = np.asarray(speeds_mps, float)
+    if min_speed_mps <= 0.0:
+        return np.ones_like(v)
+    return np.clip((v - min_speed_mps) / (margin * min_speed_mps), 0.0, 1.0)
+
+
+def predict_turn_and_hold(
+    own: ShipTrack,
+    speeds_mps: np.ndarray,
+    course_changes_rad: np.ndarray,
+    times_s: np.ndarray,
+    radius_m: float,
+    accel_mps2: float,
+    min_speed_mps: float = 0.0,
+    steerage_margin: float = 0.3,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """What an autopilot does with a new course and speed: turn at the ship's rate, then hold the course.
+
+    Candidate (i, j) commands speed `speeds_mps[i]` and heading psi + `course_changes_rad[j]`. The
+    speed goes from own.sog towards the commanded one at `accel_mps2`; the heading turns towards the
+    commanded one at the rate of a turn of `radius_m` at the present speed, times `steerage` (slower
+    near `min_speed_mps`), and holds it once reached. Positions follow the heading (no sideslip).
+
+    Args:
+        own: the own ship now (heading psi, speed sog, position).
+        speeds_mps: (V,) commanded speeds, m/s. course_changes_rad: (W,) commanded heading changes, rad
+            (> 0 to starboard). times_s: (K,) equally spaced prediction times > 0, s.
+        radius_m: turning radius, m (> 0). accel_mps2: speed change rate, m/s^2 (> 0).
+        min_speed_mps, steerage_margin: see `steerage`.
+
+    Returns:
+        x_n, y_n (V, W, K) positions, m; psi (V, W, K) headings, rad (world NED).
+    """
+    t = np.asarray(times_s, float)
+    dt = float(t[0])
+    v_cmd = np.asarray(speeds_mps, float)[:, None]
+    v = own.sog + np.clip(v_cmd - own.sog, -accel_mps2 * t[None, :], accel_mps2 * t[None, :])  # (V, K)
+    rate = v / radius_m * steerage(v, min_speed_mps, steerage_margin)
+    turned = np.cumsum(rate * dt, axis=1)  # (V, K) largest heading change reached by each time
+    delta = np.asarray(course_changes_rad, float)[None, :, None]
+    psi = own.psi + np.sign(delta) * np.minimum(np.abs(delta), turned[:, None, :])  # (V, W, K)
+    step = (v * dt)[:, None, :]
+    x_n = own.x_n + np.cumsum(step * np.cos(psi), axis=-1)
+    y_n = own.y_n + np.cumsum(step * np.sin(psi), axis=-1)
+    return x_n, y_n, psi
