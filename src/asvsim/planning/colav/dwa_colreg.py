@@ -1,34 +1,46 @@
 """The paper's DWA (`asvsim.planning.dwa`) with moving targets and COLREG terms.
 
 Targets beyond the pair's stage-2 range are ignored (no rule applies there yet). Candidates are the
-DWA's dynamic window (`dynamic_window`, sampled with `n_speeds` x `n_yaw_rates` points) and the
-prediction its `predict_linear` (constant (v, omega) over the horizon T_p), with the window scaled to
-the ship: v in [min_speed, cruise] (the slowest speed the vessel model sails steadily at), omega
-within cruise / (turn_radius_lengths x L), accelerations reaching
-the cruise speed in `accel_time_s` and the largest yaw rate in `yaw_accel_time_s`. Each
-candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper, weights G_goal, G_speed):
+DWA's dynamic window (`dynamic_window`, sampled with `n_speeds` x `n_yaw_rates` points), with the
+window scaled to the ship: v in [min_speed, cruise] (the slowest speed the vessel model sails
+steadily at), omega within cruise / (turn_radius_lengths x L), accelerations reaching the cruise speed
+in `accel_time_s` and the largest yaw rate in `yaw_accel_time_s`. Candidate (v, omega) commands the
+speed v and the course psi + omega T_p (the heading the DWA's constant-(v, omega) arc reaches at the
+horizon T_p), and is predicted as the autopilot sails that command (`prediction.predict_turn_and_hold`):
+the speed changes at the window's acceleration, the heading turns at the rate of a turn of
+`turn_radius_lengths` L at the present speed, slower near the slowest steady speed (`steerage`,
+`steerage_margin`), and holds the course once reached. (The Mariner model, with full rudder: at
+0.66 U0 0.55 deg/s, at 0.58 U0 0.24 deg/s, at 0.50 U0 the turn stalls after ~15 deg and drifts back
+to port; a DWA free to slow to 0.5 U0 asked for turns the ship could not make.) Targets keep their
+velocity. Each candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper,
+weights G_goal, G_speed):
 
-- moving obstacles over the horizon: `G_obstacle` x r_pref / d_min, or infinity when the predicted
-  range d_min to a target (at constant velocity) falls below the pair's near-miss distance r_nm;
+- hysteresis: `G_hold` x |course - last command| / pi, so near-equal choices (pass a target on either
+  side) do not alternate from plan to plan;
+- moving obstacles over the horizon: `G_obstacle` x r_pref / d_min, d_min the smallest predicted range
+  to a target, taken over the planned turn and over the same command turned at `fast_turn_factor` x the
+  radius (the real turn is quicker than the planned one, and a return to the route across a
+  target's bow is closer when it is);
 - beyond the horizon: the CPA of the candidate's end state (straight on at its end heading and speed)
   with each target: `G_cpa` x max(0, 1 - CPA / r_pref) while TCPA > 0, so action is taken early
-  (Rule 8) and the DWA's short horizon still sees ships kilometres away;
+  (Rule 8) and the DWA's horizon still sees ships kilometres away;
 - COLREG terms for targets in an encounter (roles kept from its start, `RoleMemory`):
   * every give-way role (Rule 8): `G_apparent` for a course change (from the course when the
     encounter started) between 2 deg and the pair's `delta_course_app` (30 deg) at more than half speed;
-  * give-way in head-on and crossing (Rules 14-16): `G_port` when the candidate's end heading is to
+  * give-way in head-on and crossing (Rules 14-16): `G_port` when the commanded course is to
     port of the course when the encounter started, and
     `G_ahead` when its end state passes the target on own ship's starboard side (ahead of a crossing
     target, or starboard-to-starboard head-on);
   * a stand-on ship that may act in a crossing pays `G_port` for a port alteration too (Rule 17(c));
-  * stand-on (Rule 17): only `G_stand_on` x (|course change| / pi + |speed change| / cruise) (and
-    infinity below r_nm) until the ship may act (`roles.stand_on_may_act`); then the terms above.
+  * stand-on (Rule 17): only `G_stand_on` x (|course change| / pi + |speed change| / cruise) until the
+    ship may act (`roles.stand_on_may_act`); then the terms above.
 
-When every candidate comes within r_nm of a target, the one whose closest predicted range (relative
-to the pair's r_nm) is largest is taken, as the paper's DWA does when no candidate is free.
-The chosen (v, omega) becomes the command course psi + omega T_p (the heading the candidate reaches)
-and speed v. Times are for a 50 m ship and scale with sqrt(L / 50) (Froude), as `ColregParams.scaled`.
-Units: m, s, rad (NED, clockwise from north).
+Clearance is a hard constraint: the cheapest candidate whose d_min stays at or above the pair's
+r_min (the minimum acceptable passing distance) from every target is taken. When none does, the
+cheapest of those whose d_min / r_min is within `fallback_band` of the best is taken (the paper's
+DWA takes the farthest candidate when none is free; the band lets the rule terms choose among
+near-equal escapes). Times are for a 50 m ship and scale with sqrt(L / 50) (Froude), as
+`ColregParams.scaled`. Units: m, s, rad (NED, clockwise from north).
 """
 
 from __future__ import annotations
