@@ -2,18 +2,22 @@
 
 Targets beyond the pair's stage-2 range are ignored (no rule applies there yet). Candidates are the
 DWA's dynamic window (`dynamic_window`, sampled with `n_speeds` x `n_yaw_rates` points), with the
-window scaled to the ship: v in [min_speed, cruise] (the slowest speed the vessel model sails
-steadily at), omega within cruise / (turn_radius_lengths x L), accelerations reaching the cruise speed
-in `accel_time_s` and the largest yaw rate in `yaw_accel_time_s`. Candidate (v, omega) commands the
-speed v and the course psi + omega T_p (the heading the DWA's constant-(v, omega) arc reaches at the
-horizon T_p), and is predicted as the autopilot sails that command (`prediction.predict_turn_and_hold`):
-the speed changes at the window's acceleration, the heading turns at the rate of a turn of
-`turn_radius_lengths` L at the present speed, slower near the slowest steady speed (`steerage`,
-`steerage_margin`), and holds the course once reached. (The Mariner model, with full rudder: at
-0.66 U0 0.55 deg/s, at 0.58 U0 0.24 deg/s, at 0.50 U0 the turn stalls after ~15 deg and drifts back
-to port; a DWA free to slow to 0.5 U0 asked for turns the ship could not make.) Targets keep their
-velocity. Each candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper,
-weights G_goal, G_speed):
+window scaled to the ship: v in [(1 + `speed_floor_margin`) x min_speed, cruise] (min_speed: the
+slowest speed the vessel model sails steadily at), omega within cruise / (turn_radius_lengths x L),
+accelerations reaching the cruise speed in `accel_time_s` and the largest yaw rate in
+`yaw_accel_time_s`. Candidate (v, omega) commands the speed v and the course psi + omega T_p (the
+heading the DWA's constant-(v, omega) arc reaches at the horizon T_p), and is predicted as the
+autopilot sails that command (`prediction.predict_turn_and_hold`): the speed changes at the window's
+acceleration, the heading turns at the rate of a turn of `turn_radius_lengths` L at the present
+speed, slower near the slowest steady speed (`steerage`, `steerage_margin`), and holds the course
+once reached; targets keep their velocity. Why the floor and the steerage: the Mariner model, under
+its autopilot, turns at 0.55 deg/s at 0.66 U0 and 0.24 deg/s at 0.58 U0; at 0.50 U0 a turn stalls
+after ~15 deg and drifts back to port, a course held at 0.50-0.52 U0 drifts 10-20 deg in 10
+minutes, and at 0.55 U0 it does not come back from a 30 deg turn; at 0.60 U0 it does, in ~5
+minutes. A DWA free to slow to 0.5 U0 asked for turns the ship could not make.
+
+Each candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper, weights
+G_goal, G_speed):
 
 - hysteresis: `G_hold` x |course - last command| / pi, so near-equal choices (pass a target on either
   side) do not alternate from plan to plan;
@@ -56,7 +60,7 @@ from asvsim.colreg.geometry import wrap_pi
 from asvsim.colreg.params import REFERENCE_LENGTH_M, ColregParams
 from asvsim.colreg.track import ShipTrack
 from asvsim.planning.colav.base import ColavCommand, check_fields, target_arrays
-from asvsim.planning.colav.prediction import predict_turn_and_hold
+from asvsim.planning.colav.prediction import predict_turn_and_hold, steerage
 from asvsim.planning.colav.roles import RoleMemory, stand_on_may_act
 from asvsim.planning.colav.vo import min_distance
 from asvsim.planning.dwa import DWAConfig, dynamic_window
@@ -86,16 +90,18 @@ class ColregDWAConfig:
     apparent_weight: float = 1.0
     hold_weight: float = 0.3
     fast_turn_factor: float = 0.6
-    steerage_margin: float = 0.3
+    steerage_margin: float = 0.4
+    yaw_time_s: float = 20.0
+    speed_floor_margin: float = 0.2
     fallback_band: float = 0.05
 
     def __post_init__(self) -> None:
         check_fields(self, ("cruise_speed_mps", "horizon_s", "dt_s", "turn_radius_lengths", "accel_time_s",
-                            "yaw_accel_time_s", "cpa_horizon_s"),
+                            "yaw_accel_time_s", "cpa_horizon_s", "steerage_margin"),
                      ("min_speed_mps", "goal_weight", "speed_weight", "obstacle_weight", "cpa_weight", "port_weight",
                       "ahead_weight", "stand_on_weight", "apparent_weight", "hold_weight",
-                      "fallback_band"))  # fmt: skip
-        for name in ("fast_turn_factor", "steerage_margin"):
+                      "fallback_band", "speed_floor_margin", "yaw_time_s"))  # fmt: skip
+        for name in ("fast_turn_factor",):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v <= 1.0:
                 raise ValueError(f"{name} must be a number in (0, 1], got {v!r}")
@@ -117,12 +123,14 @@ class ColregDWAPlanner:
         self.memory = RoleMemory(self.params)
         self.yaw_rate = 0.0
         self.last_course: float | None = None
+        self.last_heading: tuple[float, float] | None = None  # (t_s, psi) at the last plan
 
     def reset(self) -> None:
         """Forget roles, the last yaw rate and the last command."""
         self.memory.reset()
         self.yaw_rate = 0.0
         self.last_course = None
+        self.last_heading = None
 
     def dwa_config(self, length_m: float) -> DWAConfig:
         """The DWA window of a ship of `length_m` (m), times scaled by sqrt(L / 50 m)."""
@@ -131,7 +139,8 @@ class ColregDWAPlanner:
         w_max = c.cruise_speed_mps / (c.turn_radius_lengths * length_m)
         dt = c.dt_s * kt
         return DWAConfig(
-            max_speed_mps=c.cruise_speed_mps, min_speed_mps=min(c.min_speed_mps, c.cruise_speed_mps),
+            max_speed_mps=c.cruise_speed_mps,
+            min_speed_mps=min(c.min_speed_mps * (1.0 + c.speed_floor_margin), c.cruise_speed_mps),
             max_yaw_rate_rad_s=w_max,
             max_accel_mps2=c.cruise_speed_mps / (c.accel_time_s * kt),
             max_yaw_accel_rad_s2=w_max / (c.yaw_accel_time_s * kt),
@@ -155,9 +164,14 @@ class ColregDWAPlanner:
         change = yaw_rates * times[-1]  # the commanded heading change of each candidate
         radius = c.turn_radius_lengths * own.length_m
         v_min = min(c.min_speed_mps, c.cruise_speed_mps)
+        kt = math.sqrt(own.length_m / REFERENCE_LENGTH_M)
+        r0 = 0.0  # the present yaw rate, from the heading at the last plan
+        if self.last_heading is not None and 0.0 < t_s - self.last_heading[0] <= 20.0 * c.dt_s * kt:
+            r0 = float(wrap_pi(own.psi - self.last_heading[1])) / (t_s - self.last_heading[0])
+        self.last_heading = (t_s, own.psi)
         x_n, y_n, psi = predict_turn_and_hold(own, speeds, change, times, radius, cfg.max_accel_mps2, v_min,
-                                              c.steerage_margin)  # fmt: skip
-        # the same commands turning faster (the ship's real radius is smaller than the planned one)
+                                              c.steerage_margin, r0, c.yaw_time_s * kt)  # fmt: skip
+        # the same commands turning faster and at once (the ship's real turn may be quicker than planned)
         x_f, y_f, _ = predict_turn_and_hold(own, speeds, change, times, c.fast_turn_factor * radius,
                                             cfg.max_accel_mps2, v_min, c.steerage_margin)  # fmt: skip
         nv, nw = len(speeds), len(yaw_rates)
@@ -175,6 +189,8 @@ class ColregDWAPlanner:
         v_end = np.broadcast_to(v_end, (nv, nw, 2))
         turn = wrap_pi(course - own.psi)
         clearance = np.full(cost.shape, np.inf)  # smallest predicted range over the pair's r_min, per candidate
+        # Rule 17(b): the stand-on ship keeps room for its own turn, at the radius it has at its present speed
+        slow_radius = c.turn_radius_lengths / max(float(steerage(np.array(own.sog), v_min, c.steerage_margin)), 0.25)
         for i, tgt in enumerate(targets):
             if not self.memory.in_range(own, tgt):
                 continue
@@ -184,7 +200,7 @@ class ColregDWAPlanner:
             d_min = np.minimum(np.hypot(x_n - tx, y_n - ty).min(axis=-1), np.hypot(x_f - tx, y_f - ty).min(axis=-1))
             clearance = np.minimum(clearance, d_min / pp.r_min_m)
             role = roles[i]
-            if role.stand_on and not stand_on_may_act(own, tgt, pp):
+            if role.stand_on and not stand_on_may_act(own, tgt, pp, slow_radius):
                 dv = np.abs(speeds[:, None] - own.sog) / c.cruise_speed_mps
                 cost = cost + c.stand_on_weight * (np.abs(wrap_pi(course - self.memory.start_course.get(i, own.cog)))
                                                    / math.pi + dv)  # fmt: skip
@@ -216,4 +232,5 @@ class ColregDWAPlanner:
         iv, iw = np.unravel_index(flat, cost.shape)
         self.yaw_rate = float(yaw_rates[iw])
         self.last_course = float(course[iv, iw])
+        self.debug = (round(float(clearance[iv, iw]), 2), bool(clear.any()), round(float(clearance.max()), 2))
         return ColavCommand(self.last_course, float(speeds[iv]))

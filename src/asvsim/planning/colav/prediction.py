@@ -45,8 +45,8 @@ def steerage(speeds_mps: np.ndarray, min_speed_mps: float, margin: float) -> np.
 
     1 at or above (1 + margin) x min_speed_mps, falling linearly to 0 at min_speed_mps (all 1 when
     min_speed_mps is 0). The Mariner model loses steerage there: at half its service speed (its
-    slowest steady speed) a full-rudder turn stalls and drifts back, at 0.58 U0 it turns at under half
-    the rate it has at 0.66 U0 (`planning.colav.dwa_colreg` gives the measurement).
+    slowest steady speed) a full-rudder turn stalls and drifts back (`planning.colav.dwa_colreg`
+    gives the measurements, which margin 0.4 fits).
     """
     v = np.asarray(speeds_mps, float)
     if min_speed_mps <= 0.0:
@@ -62,14 +62,18 @@ def predict_turn_and_hold(
     radius_m: float,
     accel_mps2: float,
     min_speed_mps: float = 0.0,
-    steerage_margin: float = 0.3,
+    steerage_margin: float = 0.4,
+    yaw_rate_rad_s: float = 0.0,
+    yaw_time_s: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """What an autopilot does with a new course and speed: turn at the ship's rate, then hold the course.
 
     Candidate (i, j) commands speed `speeds_mps[i]` and heading psi + `course_changes_rad[j]`. The
-    speed goes from own.sog towards the commanded one at `accel_mps2`; the heading turns towards the
-    commanded one at the rate of a turn of `radius_m` at the present speed, times `steerage` (slower
-    near `min_speed_mps`), and holds it once reached. Positions follow the heading (no sideslip).
+    speed goes from own.sog towards the commanded one at `accel_mps2`; the yaw rate goes from
+    `yaw_rate_rad_s` (now) towards the ship's rate in the commanded direction with the time constant
+    `yaw_time_s` (0: at once), that rate being the one of a turn of `radius_m` at the present speed
+    times `steerage` (less near `min_speed_mps`); the heading stops at the commanded one and holds it.
+    Positions follow the heading (no sideslip).
 
     Args:
         own: the own ship now (heading psi, speed sog, position).
@@ -77,6 +81,7 @@ def predict_turn_and_hold(
             (> 0 to starboard). times_s: (K,) equally spaced prediction times > 0, s.
         radius_m: turning radius, m (> 0). accel_mps2: speed change rate, m/s^2 (> 0).
         min_speed_mps, steerage_margin: see `steerage`.
+        yaw_rate_rad_s: the present yaw rate, rad/s (> 0 to starboard). yaw_time_s: s (>= 0).
 
     Returns:
         x_n, y_n (V, W, K) positions, m; psi (V, W, K) headings, rad (world NED).
@@ -85,10 +90,13 @@ def predict_turn_and_hold(
     dt = float(t[0])
     v_cmd = np.asarray(speeds_mps, float)[:, None]
     v = own.sog + np.clip(v_cmd - own.sog, -accel_mps2 * t[None, :], accel_mps2 * t[None, :])  # (V, K)
-    rate = v / radius_m * steerage(v, min_speed_mps, steerage_margin)
-    turned = np.cumsum(rate * dt, axis=1)  # (V, K) largest heading change reached by each time
-    delta = np.asarray(course_changes_rad, float)[None, :, None]
-    psi = own.psi + np.sign(delta) * np.minimum(np.abs(delta), turned[:, None, :])  # (V, W, K)
+    rate = (v / radius_m * steerage(v, min_speed_mps, steerage_margin))[:, None, :]  # (V, 1, K)
+    delta = np.asarray(course_changes_rad, float)[None, :, None]  # (1, W, 1)
+    target = np.sign(delta) * rate
+    if yaw_time_s > 0.0:  # first-order yaw response: r = target + (r0 - target) exp(-t / T), mid-step
+        target = target + (yaw_rate_rad_s - target) * np.exp(-(t - 0.5 * dt) / yaw_time_s)[None, None, :]
+    turned = np.cumsum(target * dt, axis=-1)  # (V, W, K) heading change by each time, before it stops
+    psi = own.psi + np.where(delta >= 0.0, np.minimum(turned, delta), np.maximum(turned, delta))
     step = (v * dt)[:, None, :]
     x_n = own.x_n + np.cumsum(step * np.cos(psi), axis=-1)
     y_n = own.y_n + np.cumsum(step * np.sin(psi), axis=-1)
