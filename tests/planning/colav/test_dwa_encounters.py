@@ -3,7 +3,7 @@
 The five runs (case, seed) had collisions with the DWA of commit 91d01f4 (Mariner own ship; closest
 ranges 16 m, 17 m, 84 m, 102 m, 103 m): the planner slowed to the Mariner's slowest steady speed and
 asked for turns the model cannot make there, and predicted constant-rate arcs where the autopilot
-turns quickly and then holds the course. Each must now pass every target at more than the pair's
+turns (after a lag) at its rate and then holds the course. Each must now pass every target at more than the pair's
 minimum distance r_min (taken, conservatively, for the longer of the Mariner and the case's hull).
 """
 
@@ -41,6 +41,7 @@ def test_dwa_keeps_the_minimum_distance_where_it_collided(name: str, seed: int):
 def test_steerage_falls_to_zero_at_the_slowest_speed():
     s = steerage(np.array([3.0, 4.0, 4.6, 5.2, 8.0]), 4.0, 0.3)
     assert s == pytest.approx([0.0, 0.0, 0.5, 1.0, 1.0])
+    assert steerage(np.array([4.8]), 4.0, 0.4) == pytest.approx([0.5])
     assert steerage(np.array([0.0, 1.0]), 0.0, 0.3) == pytest.approx([1.0, 1.0])
 
 
@@ -64,11 +65,27 @@ def test_turn_and_hold_prediction():
     _, _, psi0 = predict_turn_and_hold(own, np.array([3.0]), np.array([1.0]), times, 250.0, 10.0,
                                        min_speed_mps=3.0, steerage_margin=0.3)  # fmt: skip
     assert np.abs(psi0).max() == 0.0
+    # a first-order yaw response (T = 30 s) from rest: behind the instant turn by about T x rate once turning
+    _, _, psi_lag = predict_turn_and_hold(own, np.array([5.0]), np.array([math.pi / 2]), times, 250.0, 0.1,
+                                          yaw_time_s=30.0)  # fmt: skip
+    k = 40  # t = 82 s: the instant turn is done (90 deg), the lagged one at 0.02 (82 - 30 (1 - e^-82/30)) rad
+    assert psi_lag[0, 0, k] == pytest.approx(0.02 * (82.0 - 30.0 * (1.0 - math.exp(-82.0 / 30.0))), rel=0.02)
+    assert psi_lag[0, 0, -1] == pytest.approx(math.pi / 2)
+    # already turning at the ship's rate: no lag; turning the other way: first to port, then back
+    _, _, psi_on = predict_turn_and_hold(own, np.array([5.0]), np.array([math.pi / 2]), times, 250.0, 0.1,
+                                         yaw_rate_rad_s=0.02, yaw_time_s=30.0)  # fmt: skip
+    assert psi_on[0, 0, :39] == pytest.approx(psi[0, 1, :39])
+    _, _, psi_back = predict_turn_and_hold(own, np.array([5.0]), np.array([math.pi / 2]), times, 250.0, 0.1,
+                                           yaw_rate_rad_s=-0.02, yaw_time_s=30.0)  # fmt: skip
+    assert psi_back[0, 0, 0] < 0.0 and psi_back[0, 0, -1] == pytest.approx(math.pi / 2)
 
 
 def test_new_dwa_settings_are_checked():
     for name in ("fast_turn_factor", "steerage_margin"):
         with pytest.raises(ValueError, match=name):
             ColregDWAConfig(5.0, **{name: 0.0})
-    with pytest.raises(ValueError, match="hold_weight"):
-        ColregDWAConfig(5.0, hold_weight=-1.0)
+    with pytest.raises(ValueError, match="fast_turn_factor"):
+        ColregDWAConfig(5.0, fast_turn_factor=1.5)
+    for name in ("hold_weight", "yaw_time_s", "speed_floor_margin", "fallback_band"):
+        with pytest.raises(ValueError, match=name):
+            ColregDWAConfig(5.0, **{name: -1.0})

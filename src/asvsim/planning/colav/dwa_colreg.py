@@ -8,13 +8,17 @@ accelerations reaching the cruise speed in `accel_time_s` and the largest yaw ra
 `yaw_accel_time_s`. Candidate (v, omega) commands the speed v and the course psi + omega T_p (the
 heading the DWA's constant-(v, omega) arc reaches at the horizon T_p), and is predicted as the
 autopilot sails that command (`prediction.predict_turn_and_hold`): the speed changes at the window's
-acceleration, the heading turns at the rate of a turn of `turn_radius_lengths` L at the present
-speed, slower near the slowest steady speed (`steerage`, `steerage_margin`), and holds the course
-once reached; targets keep their velocity. Why the floor and the steerage: the Mariner model, under
-its autopilot, turns at 0.55 deg/s at 0.66 U0 and 0.24 deg/s at 0.58 U0; at 0.50 U0 a turn stalls
-after ~15 deg and drifts back to port, a course held at 0.50-0.52 U0 drifts 10-20 deg in 10
-minutes, and at 0.55 U0 it does not come back from a 30 deg turn; at 0.60 U0 it does, in ~5
-minutes. A DWA free to slow to 0.5 U0 asked for turns the ship could not make.
+acceleration; the yaw rate goes from the present one (the heading change since the last plan)
+towards the rate of a turn of `turn_radius_lengths` L at the present speed, times `steerage`
+(falling to 0 at the slowest steady speed, full at (1 + `steerage_margin`) x it), with the time
+constant `yaw_time_s`; the heading stops at the commanded course and holds it; targets keep their
+velocity. The Mariner model under its autopilot (90 deg course step from steady speed; fitted rate,
+lag): 0.76 deg/s, 7 s at U0 (7.7 m/s); 0.49 deg/s, 19 s at 0.78 U0; 0.31 deg/s, 41 s at 0.66 U0;
+0.17 deg/s, 84 s at 0.6 U0 (and it stops at 48 deg); at 0.5 U0 a turn stalls after ~15 deg and
+drifts back to port, and a course held at 0.50-0.52 U0 drifts 10-20 deg in 10 minutes. The model
+here (5 L, margin 0.4, 20 s x sqrt(L / 50 m) = 36 s) is at or below those rates, and the speed floor
+(0.6 U0) keeps the ship where it still answers its rudder: a DWA free to slow to 0.5 U0 asked for
+turns the ship could not make (the collisions of trafficgen 13, 24 and 28).
 
 Each candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper, weights
 G_goal, G_speed):
@@ -22,9 +26,9 @@ G_goal, G_speed):
 - hysteresis: `G_hold` x |course - last command| / pi, so near-equal choices (pass a target on either
   side) do not alternate from plan to plan;
 - moving obstacles over the horizon: `G_obstacle` x r_pref / d_min, d_min the smallest predicted range
-  to a target, taken over the planned turn and over the same command turned at `fast_turn_factor` x the
-  radius (the real turn is quicker than the planned one, and a return to the route across a
-  target's bow is closer when it is);
+  to a target, taken over the planned turn and over the same command turned at once at
+  `fast_turn_factor` x the radius (at or above the Mariner's rates above: a return to the route
+  across a target's bow comes closer when the real turn is quicker than the planned one);
 - beyond the horizon: the CPA of the candidate's end state (straight on at its end heading and speed)
   with each target: `G_cpa` x max(0, 1 - CPA / r_pref) while TCPA > 0, so action is taken early
   (Rule 8) and the DWA's horizon still sees ships kilometres away;
@@ -36,8 +40,9 @@ G_goal, G_speed):
     `G_ahead` when its end state passes the target on own ship's starboard side (ahead of a crossing
     target, or starboard-to-starboard head-on);
   * a stand-on ship that may act in a crossing pays `G_port` for a port alteration too (Rule 17(c));
-  * stand-on (Rule 17): only `G_stand_on` x (|course change| / pi + |speed change| / cruise) until the
-    ship may act (`roles.stand_on_may_act`); then the terms above.
+  * stand-on (Rule 17): only `G_stand_on` x (|course change from the course when the encounter
+    started| / pi + |speed change| / cruise) until the ship may act (`roles.stand_on_may_act`, its
+    Rule 17(b) room for a turn at the radius / steerage of the present speed); then the terms above.
 
 Clearance is a hard constraint: the cheapest candidate whose d_min stays at or above the pair's
 r_min (the minimum acceptable passing distance) from every target is taken. When none does, the
@@ -232,5 +237,4 @@ class ColregDWAPlanner:
         iv, iw = np.unravel_index(flat, cost.shape)
         self.yaw_rate = float(yaw_rates[iw])
         self.last_course = float(course[iv, iw])
-        self.debug = (round(float(clearance[iv, iw]), 2), bool(clear.any()), round(float(clearance.max()), 2))
         return ColavCommand(self.last_course, float(speeds[iv]))
