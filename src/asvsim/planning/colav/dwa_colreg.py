@@ -162,10 +162,13 @@ class ColregDWAPlanner:
         v_lo, v_hi, w_lo, w_hi = dynamic_window(own.sog, self.yaw_rate, cfg)
         # linspace (not the paper's arange) so the window's ends, the present speed and omega = 0 are candidates
         speeds = np.unique(np.concatenate([np.linspace(v_lo, v_hi, c.n_speeds), [min(max(own.sog, v_lo), v_hi)]]))
-        yaw_rates = np.linspace(w_lo, w_hi, c.n_yaw_rates)
-        if w_lo < 0.0 < w_hi:
-            yaw_rates = np.unique(np.concatenate([yaw_rates, [0.0]]))
         times = (np.arange(cfg.n_steps) + 1) * cfg.dt_s
+        # the grid, omega = 0, and the omegas that command the goal's bearing and the last command's course
+        extra = [0.0, float(wrap_pi(math.atan2(goal_n[1] - own.y_n, goal_n[0] - own.x_n) - own.psi)) / times[-1]]
+        if self.last_course is not None:
+            extra.append(float(wrap_pi(self.last_course - own.psi)) / times[-1])
+        extra_in = [w for w in extra if w_lo <= w <= w_hi]
+        yaw_rates = np.unique(np.concatenate([np.linspace(w_lo, w_hi, c.n_yaw_rates), extra_in]))
         change = yaw_rates * times[-1]  # the commanded heading change of each candidate
         radius = c.turn_radius_lengths * own.length_m
         v_min = min(c.min_speed_mps, c.cruise_speed_mps)
