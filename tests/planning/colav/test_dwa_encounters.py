@@ -49,7 +49,7 @@ def test_turn_and_hold_prediction():
     own = ShipTrack(0.0, 0.0, 0.0, 5.0, 0.0, 50.0)
     times = np.arange(1, 101) * 2.0
     x, y, psi = predict_turn_and_hold(own, np.array([5.0]), np.array([0.0, math.pi / 2, -math.pi / 2]), times,
-                                      radius_m=250.0, accel_mps2=0.1)  # fmt: skip
+                                      radius_m=250.0, speed_time_s=0.1)  # fmt: skip
     # straight on: 5 m/s x t
     assert x[0, 0] == pytest.approx(5.0 * times) and np.abs(y[0, 0]).max() == 0.0
     # a 90 deg turn at 5 / 250 rad/s takes 78.5 s, then the course is held
@@ -58,11 +58,11 @@ def test_turn_and_hold_prediction():
     # held course: east at 5 m/s once turned; mirror image to port
     assert np.diff(y[0, 1, 50:]) == pytest.approx(10.0) and np.diff(x[0, 1, 50:]) == pytest.approx(0.0, abs=1e-9)
     assert y[0, 2] == pytest.approx(-y[0, 1]) and x[0, 2] == pytest.approx(x[0, 1])
-    # the speed ramps at 0.1 m/s^2 from 5 to 3 m/s (20 s), the path shortens accordingly
-    x3, _, _ = predict_turn_and_hold(own, np.array([3.0]), np.array([0.0]), times, 250.0, 0.1)
-    assert x3[0, 0, -1] == pytest.approx(3.0 * 200.0 + 20.0, rel=0.01)
+    # the speed goes from 5 to 3 m/s with a 20 s time constant: 3 t + 2 T (1 - exp(-t / T)) along the course
+    x3, _, _ = predict_turn_and_hold(own, np.array([3.0]), np.array([0.0]), times, 250.0, 20.0)
+    assert x3[0, 0, -1] == pytest.approx(3.0 * 200.0 + 2.0 * 20.0 * (1.0 - math.exp(-10.0)), rel=0.005)
     # no steerage at the slowest speed: the ship cannot turn there
-    _, _, psi0 = predict_turn_and_hold(own, np.array([3.0]), np.array([1.0]), times, 250.0, 10.0,
+    _, _, psi0 = predict_turn_and_hold(own, np.array([3.0]), np.array([1.0]), times, 250.0, 1e-3,
                                        min_speed_mps=3.0, steerage_margin=0.3)  # fmt: skip
     assert np.abs(psi0).max() == 0.0
     # a first-order yaw response (T = 30 s) from rest: behind the instant turn by about T x rate once turning
@@ -86,6 +86,8 @@ def test_new_dwa_settings_are_checked():
             ColregDWAConfig(5.0, **{name: 0.0})
     with pytest.raises(ValueError, match="fast_turn_factor"):
         ColregDWAConfig(5.0, fast_turn_factor=1.5)
+    with pytest.raises(ValueError, match="speed_time_s"):
+        ColregDWAConfig(5.0, speed_time_s=0.0)
     for name in ("hold_weight", "yaw_time_s", "speed_floor_margin", "fallback_band"):
         with pytest.raises(ValueError, match=name):
             ColregDWAConfig(5.0, **{name: -1.0})

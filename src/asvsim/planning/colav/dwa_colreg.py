@@ -7,24 +7,28 @@ slowest speed the vessel model sails steadily at), omega within cruise / (turn_r
 accelerations reaching the cruise speed in `accel_time_s` and the largest yaw rate in
 `yaw_accel_time_s`. Candidate (v, omega) commands the speed v and the course psi + omega T_p (the
 heading the DWA's constant-(v, omega) arc reaches at the horizon T_p), and is predicted as the
-autopilot sails that command (`prediction.predict_turn_and_hold`): the speed changes at the window's
-acceleration; the yaw rate goes from the present one (the heading change since the last plan)
-towards the rate of a turn of `turn_radius_lengths` L at the present speed, times `steerage`
-(falling to 0 at the slowest steady speed, full at (1 + `steerage_margin`) x it), with the time
-constant `yaw_time_s`; the heading stops at the commanded course and holds it; targets keep their
-velocity. The Mariner model under its autopilot (90 deg course step from steady speed; fitted rate,
-lag): 0.76 deg/s, 7 s at U0 (7.7 m/s); 0.49 deg/s, 19 s at 0.78 U0; 0.31 deg/s, 41 s at 0.66 U0;
-0.17 deg/s, 84 s at 0.6 U0 (and it stops at 48 deg); at 0.5 U0 a turn stalls after ~15 deg and
-drifts back to port, and a course held at 0.50-0.52 U0 drifts 10-20 deg in 10 minutes. The model
-here (5 L, margin 0.4, 20 s x sqrt(L / 50 m) = 36 s) is at or below those rates, and the speed floor
-(0.6 U0) keeps the ship where it still answers its rudder: a DWA free to slow to 0.5 U0 asked for
-turns the ship could not make (the collisions of trafficgen 13, 24 and 28).
+autopilot sails that command (`prediction.predict_turn_and_hold`): the speed changes with the time
+constant `speed_time_s` (the Mariner: 45-70 s to 63 % of a speed step; the window's acceleration,
+reaching the cruise speed in seconds, is far quicker than the ship); the yaw rate goes from the
+present one (the heading change since the last plan) towards the rate of a turn of
+`turn_radius_lengths` L at the present speed, times `steerage` (falling to 0 at the slowest steady
+speed, full at (1 + `steerage_margin`) x it), with the time constant `yaw_time_s`; the heading stops
+at the commanded course and holds it; targets keep their velocity. The Mariner model under its
+autopilot (90 deg course step from steady speed; fitted rate, lag): 0.76 deg/s, 7 s at U0 (7.7 m/s);
+0.49 deg/s, 19 s at 0.78 U0; 0.31 deg/s, 41 s at 0.66 U0; 0.17 deg/s, 84 s at 0.6 U0 (and it stops
+at 48 deg); at 0.5 U0 a turn stalls after ~15 deg and drifts back to port, and a course held at
+0.50-0.52 U0 drifts 10-20 deg in 10 minutes. The model here (5 L, margin 0.4, 20 s x sqrt(L / 50 m)
+= 36 s) is at or below those rates, and the speed floor (0.6 U0) keeps the ship where it still
+answers its rudder: a DWA free to slow to 0.5 U0 asked for turns the ship could not make (the
+collisions of trafficgen 13, 24 and 28).
 
 Each candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper, weights
 G_goal, G_speed):
 
 - hysteresis: `G_hold` x |course - last command| / pi, so near-equal choices (pass a target on either
-  side) do not alternate from plan to plan;
+  side) do not alternate from plan to plan; the last command's course and the goal's bearing are
+  candidates too (the grid's course steps are ~12 deg for the Mariner: between them the course held
+  crept by the autopilot's error, plan after plan);
 - moving obstacles over the horizon: `G_obstacle` x r_pref / d_min, d_min the smallest predicted range
   to a target, taken over the planned turn and over the same command turned at once at
   `fast_turn_factor` x the radius (at or above the Mariner's rates above: a return to the route
@@ -34,7 +38,9 @@ G_goal, G_speed):
   (Rule 8) and the DWA's horizon still sees ships kilometres away;
 - COLREG terms for targets in an encounter (roles kept from its start, `RoleMemory`):
   * every give-way role (Rule 8): `G_apparent` for a course change (from the course when the
-    encounter started) between 2 deg and the pair's `delta_course_app` (30 deg) at more than half speed;
+    encounter started) between 2 deg and the pair's `delta_course_app` (30 deg), or a speed below
+    0.95 x cruise without a course change of 30 deg, at more than half speed (a small slow-down kept
+    the course of a crossing give-way ship, and the rule scores low);
   * give-way in head-on and crossing (Rules 14-16): `G_port` when the commanded course is to
     port of the course when the encounter started, and
     `G_ahead` when its end state passes the target on own ship's starboard side (ahead of a crossing
@@ -97,12 +103,13 @@ class ColregDWAConfig:
     fast_turn_factor: float = 0.6
     steerage_margin: float = 0.4
     yaw_time_s: float = 20.0
+    speed_time_s: float = 30.0
     speed_floor_margin: float = 0.2
     fallback_band: float = 0.05
 
     def __post_init__(self) -> None:
         check_fields(self, ("cruise_speed_mps", "horizon_s", "dt_s", "turn_radius_lengths", "accel_time_s",
-                            "yaw_accel_time_s", "cpa_horizon_s", "steerage_margin"),
+                            "yaw_accel_time_s", "cpa_horizon_s", "steerage_margin", "speed_time_s"),
                      ("min_speed_mps", "goal_weight", "speed_weight", "obstacle_weight", "cpa_weight", "port_weight",
                       "ahead_weight", "stand_on_weight", "apparent_weight", "hold_weight",
                       "fallback_band", "speed_floor_margin", "yaw_time_s"))  # fmt: skip
@@ -177,11 +184,12 @@ class ColregDWAPlanner:
         if self.last_heading is not None and 0.0 < t_s - self.last_heading[0] <= 20.0 * c.dt_s * kt:
             r0 = float(wrap_pi(own.psi - self.last_heading[1])) / (t_s - self.last_heading[0])
         self.last_heading = (t_s, own.psi)
-        x_n, y_n, psi = predict_turn_and_hold(own, speeds, change, times, radius, cfg.max_accel_mps2, v_min,
+        t_u = c.speed_time_s * kt
+        x_n, y_n, psi = predict_turn_and_hold(own, speeds, change, times, radius, t_u, v_min,
                                               c.steerage_margin, r0, c.yaw_time_s * kt)  # fmt: skip
         # the same commands turning faster and at once (the ship's real turn may be quicker than planned)
-        x_f, y_f, _ = predict_turn_and_hold(own, speeds, change, times, c.fast_turn_factor * radius,
-                                            cfg.max_accel_mps2, v_min, c.steerage_margin)  # fmt: skip
+        x_f, y_f, _ = predict_turn_and_hold(own, speeds, change, times, c.fast_turn_factor * radius, t_u, v_min,
+                                            c.steerage_margin)  # fmt: skip
         nv, nw = len(speeds), len(yaw_rates)
         course = np.broadcast_to(own.psi + change[None, :], (nv, nw))  # the command of each candidate
         psi_end = psi[..., -1]
@@ -223,8 +231,10 @@ class ColregDWAPlanner:
                 # no encounter (no risk yet): alterations to starboard are preferred
                 cost = cost + 0.1 * c.port_weight * ((turn < -math.radians(2.0)) & (cpa < 2 * pp.r_pref_m))
             if role.give_way:
-                small = (np.abs(alter) > math.radians(2.0)) & (np.abs(alter) < pp.delta_course_app_rad)
-                cost = cost + c.apparent_weight * (small & (speeds[:, None] > 0.5 * c.cruise_speed_mps))
+                # a course change too small to be apparent, or a speed reduction without an apparent course change
+                not_apparent = np.abs(alter) < pp.delta_course_app_rad
+                small = (np.abs(alter) > math.radians(2.0)) | (speeds[:, None] < 0.95 * c.cruise_speed_mps)
+                cost = cost + c.apparent_weight * (small & not_apparent & (speeds[:, None] > 0.5 * c.cruise_speed_mps))
             if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY, Encounter.CROSSING_STAND_ON):
                 # Rules 14, 15 and 17(c): no alteration to port (for a ship on own port side, in 17(c))
                 cost = cost + c.port_weight * (alter < -math.radians(2.0))

@@ -60,7 +60,7 @@ def predict_turn_and_hold(
     course_changes_rad: np.ndarray,
     times_s: np.ndarray,
     radius_m: float,
-    accel_mps2: float,
+    speed_time_s: float,
     min_speed_mps: float = 0.0,
     steerage_margin: float = 0.4,
     yaw_rate_rad_s: float = 0.0,
@@ -69,7 +69,7 @@ def predict_turn_and_hold(
     """What an autopilot does with a new course and speed: turn at the ship's rate, then hold the course.
 
     Candidate (i, j) commands speed `speeds_mps[i]` and heading psi + `course_changes_rad[j]`. The
-    speed goes from own.sog towards the commanded one at `accel_mps2`; the yaw rate goes from
+    speed goes from own.sog towards the commanded one with the time constant `speed_time_s`; the yaw rate goes from
     `yaw_rate_rad_s` (now) towards the ship's rate in the commanded direction with the time constant
     `yaw_time_s` (0: at once), that rate being the one of a turn of `radius_m` at the present speed
     times `steerage` (less near `min_speed_mps`); the heading stops at the commanded one and holds it.
@@ -79,7 +79,7 @@ def predict_turn_and_hold(
         own: the own ship now (heading psi, speed sog, position).
         speeds_mps: (V,) commanded speeds, m/s. course_changes_rad: (W,) commanded heading changes, rad
             (> 0 to starboard). times_s: (K,) equally spaced prediction times > 0, s.
-        radius_m: turning radius, m (> 0). accel_mps2: speed change rate, m/s^2 (> 0).
+        radius_m: turning radius, m (> 0). speed_time_s: time constant of the speed response, s (> 0).
         min_speed_mps, steerage_margin: see `steerage`.
         yaw_rate_rad_s: the present yaw rate, rad/s (> 0 to starboard). yaw_time_s: s (>= 0).
 
@@ -89,7 +89,7 @@ def predict_turn_and_hold(
     t = np.asarray(times_s, float)
     dt = float(t[0])
     v_cmd = np.asarray(speeds_mps, float)[:, None]
-    v = own.sog + np.clip(v_cmd - own.sog, -accel_mps2 * t[None, :], accel_mps2 * t[None, :])  # (V, K)
+    v = v_cmd + (own.sog - v_cmd) * np.exp(-(t - 0.5 * dt) / speed_time_s)[None, :]  # (V, K), mid-step
     rate = (v / radius_m * steerage(v, min_speed_mps, steerage_margin))[:, None, :]  # (V, 1, K)
     delta = np.asarray(course_changes_rad, float)[None, :, None]  # (1, W, 1)
     target = np.sign(delta) * rate
