@@ -1,34 +1,61 @@
 """The paper's DWA (`asvsim.planning.dwa`) with moving targets and COLREG terms.
 
 Targets beyond the pair's stage-2 range are ignored (no rule applies there yet). Candidates are the
-DWA's dynamic window (`dynamic_window`, sampled with `n_speeds` x `n_yaw_rates` points) and the
-prediction its `predict_linear` (constant (v, omega) over the horizon T_p), with the window scaled to
-the ship: v in [min_speed, cruise] (the slowest speed the vessel model sails steadily at), omega
-within cruise / (turn_radius_lengths x L), accelerations reaching
-the cruise speed in `accel_time_s` and the largest yaw rate in `yaw_accel_time_s`. Each
-candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper, weights G_goal, G_speed):
+DWA's dynamic window (`dynamic_window`, sampled with `n_speeds` x `n_yaw_rates` points), with the
+window scaled to the ship: v in [(1 + `speed_floor_margin`) x min_speed, cruise] (min_speed: the
+slowest speed the vessel model sails steadily at), omega within cruise / (turn_radius_lengths x L),
+accelerations reaching the cruise speed in `accel_time_s` and the largest yaw rate in
+`yaw_accel_time_s`. Candidate (v, omega) commands the speed v and the course psi + omega T_p (the
+heading the DWA's constant-(v, omega) arc reaches at the horizon T_p), and is predicted as the
+autopilot sails that command (`prediction.predict_turn_and_hold`): the speed changes with the time
+constant `speed_time_s` (the Mariner: 45-70 s to 63 % of a speed step; the window's acceleration,
+reaching the cruise speed in seconds, is far quicker than the ship); the yaw rate goes from the
+present one (the heading change since the last plan) towards the rate of a turn of
+`turn_radius_lengths` L at the present speed, times `steerage` (falling to 0 at the slowest steady
+speed, full at (1 + `steerage_margin`) x it), with the time constant `yaw_time_s`; the heading stops
+at the commanded course and holds it; targets keep their velocity. The Mariner model under its
+autopilot (90 deg course step from steady speed; fitted rate, lag): 0.76 deg/s, 7 s at U0 (7.7 m/s);
+0.49 deg/s, 19 s at 0.78 U0; 0.31 deg/s, 41 s at 0.66 U0; 0.17 deg/s, 84 s at 0.6 U0 (and it stops
+at 48 deg); at 0.5 U0 a turn stalls after ~15 deg and drifts back to port, and a course held at
+0.50-0.52 U0 drifts 10-20 deg in 10 minutes. The model here (5 L, margin 0.4, 20 s x sqrt(L / 50 m)
+= 36 s) is at or below those rates, and the speed floor (0.6 U0) keeps the ship where it still
+answers its rudder: a DWA free to slow to 0.5 U0 asked for turns the ship could not make (the
+collisions of trafficgen 13, 24 and 28).
 
-- moving obstacles over the horizon: `G_obstacle` x r_pref / d_min, or infinity when the predicted
-  range d_min to a target (at constant velocity) falls below the pair's near-miss distance r_nm;
+Each candidate's cost adds, to the DWA's goal and speed terms (eq. 16 of the paper, weights
+G_goal, G_speed):
+
+- hysteresis: `G_hold` x |course - last command| / pi, so near-equal choices (pass a target on either
+  side) do not alternate from plan to plan; the last command's course and the goal's bearing are
+  candidates too (the grid's course steps are ~12 deg for the Mariner: between them the course held
+  crept by the autopilot's error, plan after plan);
+- moving obstacles over the horizon: `G_obstacle` x r_pref / d_min, d_min the smallest predicted range
+  to a target, taken over the planned turn and over the same command turned at once at
+  `fast_turn_factor` x the radius (at or above the Mariner's rates above: a return to the route
+  across a target's bow comes closer when the real turn is quicker than the planned one);
 - beyond the horizon: the CPA of the candidate's end state (straight on at its end heading and speed)
   with each target: `G_cpa` x max(0, 1 - CPA / r_pref) while TCPA > 0, so action is taken early
-  (Rule 8) and the DWA's short horizon still sees ships kilometres away;
+  (Rule 8) and the DWA's horizon still sees ships kilometres away;
 - COLREG terms for targets in an encounter (roles kept from its start, `RoleMemory`):
   * every give-way role (Rule 8): `G_apparent` for a course change (from the course when the
-    encounter started) between 2 deg and the pair's `delta_course_app` (30 deg) at more than half speed;
-  * give-way in head-on and crossing (Rules 14-16): `G_port` when the candidate's end heading is to
+    encounter started) between 2 deg and the pair's `delta_course_app` (30 deg), or a speed below
+    0.95 x cruise without a course change of 30 deg, at more than half speed (a small slow-down kept
+    the course of a crossing give-way ship, and the rule scores low);
+  * give-way in head-on and crossing (Rules 14-16): `G_port` when the commanded course is to
     port of the course when the encounter started, and
     `G_ahead` when its end state passes the target on own ship's starboard side (ahead of a crossing
     target, or starboard-to-starboard head-on);
   * a stand-on ship that may act in a crossing pays `G_port` for a port alteration too (Rule 17(c));
-  * stand-on (Rule 17): only `G_stand_on` x (|course change| / pi + |speed change| / cruise) (and
-    infinity below r_nm) until the ship may act (`roles.stand_on_may_act`); then the terms above.
+  * stand-on (Rule 17): only `G_stand_on` x (|course change from the course when the encounter
+    started| / pi + |speed change| / cruise) until the ship may act (`roles.stand_on_may_act`, its
+    Rule 17(b) room for a turn at the radius / steerage of the present speed); then the terms above.
 
-When every candidate comes within r_nm of a target, the one whose closest predicted range (relative
-to the pair's r_nm) is largest is taken, as the paper's DWA does when no candidate is free.
-The chosen (v, omega) becomes the command course psi + omega T_p (the heading the candidate reaches)
-and speed v. Times are for a 50 m ship and scale with sqrt(L / 50) (Froude), as `ColregParams.scaled`.
-Units: m, s, rad (NED, clockwise from north).
+Clearance is a hard constraint: the cheapest candidate whose d_min stays at or above the pair's
+r_min (the minimum acceptable passing distance) from every target is taken. When none does, the
+cheapest of those whose d_min / r_min is within `fallback_band` of the best is taken (the paper's
+DWA takes the farthest candidate when none is free; the band lets the rule terms choose among
+near-equal escapes). Times are for a 50 m ship and scale with sqrt(L / 50) (Froude), as
+`ColregParams.scaled`. Units: m, s, rad (NED, clockwise from north).
 """
 
 from __future__ import annotations
@@ -44,9 +71,10 @@ from asvsim.colreg.geometry import wrap_pi
 from asvsim.colreg.params import REFERENCE_LENGTH_M, ColregParams
 from asvsim.colreg.track import ShipTrack
 from asvsim.planning.colav.base import ColavCommand, check_fields, target_arrays
+from asvsim.planning.colav.prediction import predict_turn_and_hold, steerage
 from asvsim.planning.colav.roles import RoleMemory, stand_on_may_act
 from asvsim.planning.colav.vo import min_distance
-from asvsim.planning.dwa import DWAConfig, dynamic_window, predict_linear
+from asvsim.planning.dwa import DWAConfig, dynamic_window
 
 
 @dataclass(frozen=True)
@@ -71,12 +99,24 @@ class ColregDWAConfig:
     ahead_weight: float = 4.0
     stand_on_weight: float = 5.0
     apparent_weight: float = 1.0
+    hold_weight: float = 0.3
+    fast_turn_factor: float = 0.6
+    steerage_margin: float = 0.4
+    yaw_time_s: float = 20.0
+    speed_time_s: float = 30.0
+    speed_floor_margin: float = 0.2
+    fallback_band: float = 0.05
 
     def __post_init__(self) -> None:
         check_fields(self, ("cruise_speed_mps", "horizon_s", "dt_s", "turn_radius_lengths", "accel_time_s",
-                            "yaw_accel_time_s", "cpa_horizon_s"),
+                            "yaw_accel_time_s", "cpa_horizon_s", "steerage_margin", "speed_time_s"),
                      ("min_speed_mps", "goal_weight", "speed_weight", "obstacle_weight", "cpa_weight", "port_weight",
-                      "ahead_weight", "stand_on_weight", "apparent_weight"))  # fmt: skip
+                      "ahead_weight", "stand_on_weight", "apparent_weight", "hold_weight",
+                      "fallback_band", "speed_floor_margin", "yaw_time_s"))  # fmt: skip
+        for name in ("fast_turn_factor",):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0.0 < v <= 1.0:
+                raise ValueError(f"{name} must be a number in (0, 1], got {v!r}")
         for name in ("n_speeds", "n_yaw_rates"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or not 2 <= v <= 200:
@@ -94,11 +134,15 @@ class ColregDWAPlanner:
     def __post_init__(self) -> None:
         self.memory = RoleMemory(self.params)
         self.yaw_rate = 0.0
+        self.last_course: float | None = None
+        self.last_heading: tuple[float, float] | None = None  # (t_s, psi) at the last plan
 
     def reset(self) -> None:
-        """Forget roles and the last yaw rate."""
+        """Forget roles, the last yaw rate and the last command."""
         self.memory.reset()
         self.yaw_rate = 0.0
+        self.last_course = None
+        self.last_heading = None
 
     def dwa_config(self, length_m: float) -> DWAConfig:
         """The DWA window of a ship of `length_m` (m), times scaled by sqrt(L / 50 m)."""
@@ -107,7 +151,8 @@ class ColregDWAPlanner:
         w_max = c.cruise_speed_mps / (c.turn_radius_lengths * length_m)
         dt = c.dt_s * kt
         return DWAConfig(
-            max_speed_mps=c.cruise_speed_mps, min_speed_mps=min(c.min_speed_mps, c.cruise_speed_mps),
+            max_speed_mps=c.cruise_speed_mps,
+            min_speed_mps=min(c.min_speed_mps * (1.0 + c.speed_floor_margin), c.cruise_speed_mps),
             max_yaw_rate_rad_s=w_max,
             max_accel_mps2=c.cruise_speed_mps / (c.accel_time_s * kt),
             max_yaw_accel_rad_s2=w_max / (c.yaw_accel_time_s * kt),
@@ -118,63 +163,91 @@ class ColregDWAPlanner:
         )  # fmt: skip
 
     def plan(self, t_s: float, own: ShipTrack, targets: Sequence[ShipTrack], goal_n: np.ndarray) -> ColavCommand:
-        """The cheapest candidate as a course and speed (see the module docstring)."""
+        """The cheapest clear candidate as a course and speed (see the module docstring)."""
         c = self.config
         cfg = self.dwa_config(own.length_m)
         v_lo, v_hi, w_lo, w_hi = dynamic_window(own.sog, self.yaw_rate, cfg)
         # linspace (not the paper's arange) so the window's ends, the present speed and omega = 0 are candidates
         speeds = np.unique(np.concatenate([np.linspace(v_lo, v_hi, c.n_speeds), [min(max(own.sog, v_lo), v_hi)]]))
-        yaw_rates = np.linspace(w_lo, w_hi, c.n_yaw_rates)
-        if w_lo < 0.0 < w_hi:
-            yaw_rates = np.unique(np.concatenate([yaw_rates, [0.0]]))
-        eta = np.array([own.x_n, own.y_n, own.psi])
-        pred = predict_linear(eta, speeds, yaw_rates, cfg)
+        times = (np.arange(cfg.n_steps) + 1) * cfg.dt_s
+        # the grid, omega = 0, and the omegas that command the goal's bearing and the last command's course
+        extra = [0.0, float(wrap_pi(math.atan2(goal_n[1] - own.y_n, goal_n[0] - own.x_n) - own.psi)) / times[-1]]
+        if self.last_course is not None:
+            extra.append(float(wrap_pi(self.last_course - own.psi)) / times[-1])
+        extra_in = [w for w in extra if w_lo <= w <= w_hi]
+        yaw_rates = np.unique(np.concatenate([np.linspace(w_lo, w_hi, c.n_yaw_rates), extra_in]))
+        change = yaw_rates * times[-1]  # the commanded heading change of each candidate
+        radius = c.turn_radius_lengths * own.length_m
+        v_min = min(c.min_speed_mps, c.cruise_speed_mps)
+        kt = math.sqrt(own.length_m / REFERENCE_LENGTH_M)
+        r0 = 0.0  # the present yaw rate, from the heading at the last plan
+        if self.last_heading is not None and 0.0 < t_s - self.last_heading[0] <= 20.0 * c.dt_s * kt:
+            r0 = float(wrap_pi(own.psi - self.last_heading[1])) / (t_s - self.last_heading[0])
+        self.last_heading = (t_s, own.psi)
+        t_u = c.speed_time_s * kt
+        x_n, y_n, psi = predict_turn_and_hold(own, speeds, change, times, radius, t_u, v_min,
+                                              c.steerage_margin, r0, c.yaw_time_s * kt)  # fmt: skip
+        # the same commands turning faster and at once (the ship's real turn may be quicker than planned)
+        x_f, y_f, _ = predict_turn_and_hold(own, speeds, change, times, c.fast_turn_factor * radius, t_u, v_min,
+                                            c.steerage_margin)  # fmt: skip
         nv, nw = len(speeds), len(yaw_rates)
-        psi_end = np.broadcast_to(pred.psi[..., -1], (nv, nw))
-        x_end, y_end = pred.x_n[..., -1], pred.y_e[..., -1]
+        course = np.broadcast_to(own.psi + change[None, :], (nv, nw))  # the command of each candidate
+        psi_end = psi[..., -1]
+        x_end, y_end = x_n[..., -1], y_n[..., -1]
         bearing = np.arctan2(goal_n[1] - y_end, goal_n[0] - x_end)
         cost = c.goal_weight * np.abs(wrap_pi(bearing - psi_end)) / math.pi
         cost = cost + c.speed_weight * (c.cruise_speed_mps - speeds[:, None]) / c.cruise_speed_mps
+        if self.last_course is not None:  # hysteresis: keep the manoeuvre chosen before
+            cost = cost + c.hold_weight * np.abs(wrap_pi(course - self.last_course)) / math.pi
         roles = self.memory.update(own, targets)
         p_t, v_t, _ = target_arrays(targets)
-        times = (np.arange(cfg.n_steps) + 1) * cfg.dt_s
         v_end = np.stack([speeds[:, None] * np.cos(psi_end), speeds[:, None] * np.sin(psi_end)], axis=-1)
-        turn = wrap_pi(psi_end - own.psi)
-        clearance = np.full(cost.shape, np.inf)  # smallest predicted range over r_nm, per candidate
+        v_end = np.broadcast_to(v_end, (nv, nw, 2))
+        turn = wrap_pi(course - own.psi)
+        clearance = np.full(cost.shape, np.inf)  # smallest predicted range over the pair's r_min, per candidate
+        # Rule 17(b): the stand-on ship keeps room for its own turn, at the radius it has at its present speed
+        slow_radius = c.turn_radius_lengths / max(float(steerage(np.array(own.sog), v_min, c.steerage_margin)), 0.25)
         for i, tgt in enumerate(targets):
             if not self.memory.in_range(own, tgt):
                 continue
             pp = self.memory.pair_params(own, tgt)
             tx = p_t[i, 0] + v_t[i, 0] * times
             ty = p_t[i, 1] + v_t[i, 1] * times
-            d_min = np.hypot(pred.x_n - tx, pred.y_e - ty).min(axis=-1)
-            clearance = np.minimum(clearance, d_min / pp.r_nm_m)
+            d_min = np.minimum(np.hypot(x_n - tx, y_n - ty).min(axis=-1), np.hypot(x_f - tx, y_f - ty).min(axis=-1))
+            clearance = np.minimum(clearance, d_min / pp.r_min_m)
             role = roles[i]
-            if role.stand_on and not stand_on_may_act(own, tgt, pp):
-                change = np.abs(turn) / math.pi + np.abs(speeds[:, None] - own.sog) / c.cruise_speed_mps
-                cost = cost + np.where(d_min > pp.r_nm_m, c.stand_on_weight * change, np.inf)
+            if role.stand_on and not stand_on_may_act(own, tgt, pp, slow_radius):
+                dv = np.abs(speeds[:, None] - own.sog) / c.cruise_speed_mps
+                cost = cost + c.stand_on_weight * (np.abs(wrap_pi(course - self.memory.start_course.get(i, own.cog)))
+                                                   / math.pi + dv)  # fmt: skip
                 continue
-            cost = cost + np.where(d_min > pp.r_nm_m, c.obstacle_weight * pp.r_pref_m / np.maximum(d_min, 1e-6), np.inf)
+            cost = cost + c.obstacle_weight * pp.r_pref_m / np.maximum(d_min, 1e-6)
             d_end = np.stack([p_t[i, 0] + v_t[i, 0] * times[-1] - x_end, p_t[i, 1] + v_t[i, 1] * times[-1] - y_end], -1)
             w_end = v_end - v_t[i]
             cpa = min_distance(d_end, w_end, np.asarray(c.cpa_horizon_s * math.sqrt(pp.length_m / REFERENCE_LENGTH_M)))
             cost = cost + c.cpa_weight * np.maximum(0.0, 1.0 - cpa / pp.r_pref_m)
-            change = wrap_pi(psi_end - self.memory.start_course.get(i, own.cog))
+            alter = wrap_pi(course - self.memory.start_course.get(i, own.cog))
             if role is Encounter.SAFE:
                 # no encounter (no risk yet): alterations to starboard are preferred
                 cost = cost + 0.1 * c.port_weight * ((turn < -math.radians(2.0)) & (cpa < 2 * pp.r_pref_m))
             if role.give_way:
-                small = (np.abs(change) > math.radians(2.0)) & (np.abs(change) < pp.delta_course_app_rad)
-                cost = cost + c.apparent_weight * (small & (speeds[:, None] > 0.5 * c.cruise_speed_mps))
+                # a course change too small to be apparent, or a speed reduction without an apparent course change
+                not_apparent = np.abs(alter) < pp.delta_course_app_rad
+                small = (np.abs(alter) > math.radians(2.0)) | (speeds[:, None] < 0.95 * c.cruise_speed_mps)
+                cost = cost + c.apparent_weight * (small & not_apparent & (speeds[:, None] > 0.5 * c.cruise_speed_mps))
             if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY, Encounter.CROSSING_STAND_ON):
                 # Rules 14, 15 and 17(c): no alteration to port (for a ship on own port side, in 17(c))
-                cost = cost + c.port_weight * (change < -math.radians(2.0))
+                cost = cost + c.port_weight * (alter < -math.radians(2.0))
             if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY):
                 passes_starboard = (d_end[..., 0] * w_end[..., 1] - d_end[..., 1] * w_end[..., 0]) < 0.0
                 cost = cost + c.ahead_weight * (passes_starboard & (cpa < 2 * pp.r_pref_m))
-        flat = int(np.argmin(cost))
-        if not np.isfinite(cost.reshape(-1)[flat]):  # every candidate comes within r_nm: the one that stays farthest
-            flat = int(np.argmax(clearance))
+        clear = clearance >= 1.0
+        if clear.any():
+            flat = int(np.argmin(np.where(clear, cost, np.inf)))
+        else:  # no candidate keeps r_min: the cheapest of those that come (nearly) as far as the best
+            best = float(clearance.max())
+            flat = int(np.argmin(np.where(clearance >= best - c.fallback_band, cost, np.inf)))
         iv, iw = np.unravel_index(flat, cost.shape)
         self.yaw_rate = float(yaw_rates[iw])
-        return ColavCommand(float(psi_end[iv, iw]), float(speeds[iv]))
+        self.last_course = float(course[iv, iw])
+        return ColavCommand(self.last_course, float(speeds[iv]))
