@@ -7,7 +7,8 @@ slowest speed the vessel model sails steadily at), omega within cruise / (turn_r
 accelerations reaching the cruise speed in `accel_time_s` and the largest yaw rate in
 `yaw_accel_time_s`. Candidate (v, omega) commands the speed v and the course psi + omega T_p (the
 heading the DWA's constant-(v, omega) arc reaches at the horizon T_p), and is predicted as the
-autopilot sails that command (`prediction.predict_turn_and_hold`): the speed changes with the time
+autopilot sails that command (`prediction.predict_turn_and_hold`, compiled with the ranges to the
+targets in `dwa_kernel.candidate_clearances`): the speed changes with the time
 constant `speed_time_s` (the Mariner: 45-70 s to 63 % of a speed step; the window's acceleration,
 reaching the cruise speed in seconds, is far quicker than the ship); the yaw rate goes from the
 present one (the heading change since the last plan) towards the rate of a turn of
@@ -71,7 +72,8 @@ from asvsim.colreg.geometry import wrap_pi
 from asvsim.colreg.params import REFERENCE_LENGTH_M, ColregParams
 from asvsim.colreg.track import ShipTrack
 from asvsim.planning.colav.base import ColavCommand, check_fields, target_arrays
-from asvsim.planning.colav.prediction import predict_turn_and_hold, steerage
+from asvsim.planning.colav.dwa_kernel import candidate_clearances
+from asvsim.planning.colav.prediction import steerage
 from asvsim.planning.colav.roles import RoleMemory, stand_on_may_act
 from asvsim.planning.colav.vo import min_distance
 from asvsim.planning.dwa import DWAConfig, dynamic_window
@@ -185,22 +187,21 @@ class ColregDWAPlanner:
             r0 = float(wrap_pi(own.psi - self.last_heading[1])) / (t_s - self.last_heading[0])
         self.last_heading = (t_s, own.psi)
         t_u = c.speed_time_s * kt
-        x_n, y_n, psi = predict_turn_and_hold(own, speeds, change, times, radius, t_u, v_min,
-                                              c.steerage_margin, r0, c.yaw_time_s * kt)  # fmt: skip
-        # the same commands turning faster and at once (the ship's real turn may be quicker than planned)
-        x_f, y_f, _ = predict_turn_and_hold(own, speeds, change, times, c.fast_turn_factor * radius, t_u, v_min,
-                                            c.steerage_margin)  # fmt: skip
+        p_t, v_t, _ = target_arrays(targets)
+        # the nominal prediction and the same commands turning faster and at once (the ship's real turn may
+        # be quicker than planned): end states, and the smallest range to each target over both
+        x_end, y_end, psi_end, d_mins = candidate_clearances(
+            own.x_n, own.y_n, own.psi, own.sog, speeds, change, float(cfg.dt_s), len(times), radius,
+            c.fast_turn_factor * radius, t_u, v_min, c.steerage_margin, r0, c.yaw_time_s * kt,
+            np.ascontiguousarray(p_t, float).reshape(-1, 2), np.ascontiguousarray(v_t, float).reshape(-1, 2))
         nv, nw = len(speeds), len(yaw_rates)
         course = np.broadcast_to(own.psi + change[None, :], (nv, nw))  # the command of each candidate
-        psi_end = psi[..., -1]
-        x_end, y_end = x_n[..., -1], y_n[..., -1]
         bearing = np.arctan2(goal_n[1] - y_end, goal_n[0] - x_end)
         cost = c.goal_weight * np.abs(wrap_pi(bearing - psi_end)) / math.pi
         cost = cost + c.speed_weight * (c.cruise_speed_mps - speeds[:, None]) / c.cruise_speed_mps
         if self.last_course is not None:  # hysteresis: keep the manoeuvre chosen before
             cost = cost + c.hold_weight * np.abs(wrap_pi(course - self.last_course)) / math.pi
         roles = self.memory.update(own, targets)
-        p_t, v_t, _ = target_arrays(targets)
         v_end = np.stack([speeds[:, None] * np.cos(psi_end), speeds[:, None] * np.sin(psi_end)], axis=-1)
         v_end = np.broadcast_to(v_end, (nv, nw, 2))
         turn = wrap_pi(course - own.psi)
@@ -211,9 +212,7 @@ class ColregDWAPlanner:
             if not self.memory.in_range(own, tgt):
                 continue
             pp = self.memory.pair_params(own, tgt)
-            tx = p_t[i, 0] + v_t[i, 0] * times
-            ty = p_t[i, 1] + v_t[i, 1] * times
-            d_min = np.minimum(np.hypot(x_n - tx, y_n - ty).min(axis=-1), np.hypot(x_f - tx, y_f - ty).min(axis=-1))
+            d_min = d_mins[i]
             clearance = np.minimum(clearance, d_min / pp.r_min_m)
             role = roles[i]
             if role.stand_on and not stand_on_may_act(own, tgt, pp, slow_radius):
