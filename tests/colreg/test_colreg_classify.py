@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from asvsim.colreg.classify import Encounter, classify, classify_one, sector
+from asvsim.colreg.classify import Encounter, classify, classify_one, classify_tracks, sector
 from asvsim.colreg.geometry import velocity_ned
 from asvsim.colreg.params import ColregParams
+from asvsim.colreg.track import ShipTrack
 
 P = ColregParams()
 E = Encounter
@@ -155,3 +156,36 @@ def test_pair_scaling_uses_the_longer_ship():
     assert pair.r_col_m == pytest.approx(30.0 * 160.93 / 50.0)
     assert pair.delta_speed_app_mps == pytest.approx(5.0 * math.sqrt(160.93 / 50.0))
     assert pair.theta_ho_rad == P.theta_ho_rad
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_scalar_classification_equals_the_batched_one(seed: int):
+    # random pairs within a few stage-2 ranges, headings and courses apart: every code must agree
+    rng = np.random.default_rng(seed)
+    params = ColregParams().for_pair(160.0, 120.0)
+    n = 3000
+    own = [ShipTrack(*rng.uniform(-1e3, 1e3, 2), *rng.uniform(-4, 4, 1), *rng.uniform(0, 8, 1),
+                     *rng.uniform(-4, 4, 1), 160.0) for _ in range(n)]  # fmt: skip
+    spread = 2.5 * params.r_colregs_2_m
+    tgt = [ShipTrack(o.x_n + rng.uniform(-spread, spread), o.y_n + rng.uniform(-spread, spread),
+                     *rng.uniform(-4, 4, 1), *rng.uniform(0, 8, 1), *rng.uniform(-4, 4, 1), 120.0)
+           for o in own]  # fmt: skip
+    for k in range(0, n, 3):  # a third nearly reciprocal (head-on candidates): each heads at the other
+        o, t = own[k], tgt[k]
+        b = math.atan2(t.y_n - o.y_n, t.x_n - o.x_n)
+        ho, ht = b + rng.normal(0, 0.1), b + math.pi + rng.normal(0, 0.1)
+        own[k] = ShipTrack(o.x_n, o.y_n, ho, o.sog, ho, o.length_m)
+        tgt[k] = ShipTrack(t.x_n, t.y_n, ht, t.sog, ht, t.length_m)
+    for k in range(1, n, 3):  # a third on nearly the same course, one faster (overtaking candidates)
+        o, t = own[k], tgt[k]
+        b = math.atan2(t.y_n - o.y_n, t.x_n - o.x_n)
+        turn = 0.0 if k % 2 else math.pi  # odd: own behind and faster; even: the target behind and faster
+        ho, ht = b + turn + rng.normal(0, 0.2), b + turn + rng.normal(0, 0.2)
+        own[k] = ShipTrack(o.x_n, o.y_n, ho, 8.0 if k % 2 else 3.0, ho, o.length_m)
+        tgt[k] = ShipTrack(t.x_n, t.y_n, ht, 3.0 if k % 2 else 8.0, ht, t.length_m)
+    want = classify(np.array([o.position for o in own]), np.array([o.psi for o in own]),
+                    np.array([o.velocity for o in own]), np.array([t.position for t in tgt]),
+                    np.array([t.psi for t in tgt]), np.array([t.velocity for t in tgt]), params)  # fmt: skip
+    got = np.array([int(classify_tracks(o, t, params)) for o, t in zip(own, tgt, strict=True)])
+    assert len(set(want.tolist())) == 6  # every encounter type (and SAFE) occurs among the pairs
+    np.testing.assert_array_equal(got, want)

@@ -27,13 +27,17 @@ give the bearings (what a lookout sees); velocities give CPA and TCPA.
 
 from __future__ import annotations
 
+import math
 from enum import IntEnum
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from asvsim.colreg.geometry import cpa_tcpa, range_m, relative_bearing, wrap_pi
+from asvsim.colreg.geometry import cpa_tcpa, pair_cpa_tcpa, range_m, relative_bearing, wrap_pi
 from asvsim.colreg.params import ColregParams
+from asvsim.colreg.track import ShipTrack, relative_velocity
+
+_TWO_PI = 2.0 * math.pi
 
 
 class Encounter(IntEnum):
@@ -122,3 +126,43 @@ def classify_one(
 ) -> Encounter:
     """`classify` for one pair, as an `Encounter`."""
     return Encounter(int(classify(p_own, psi_own, v_own, p_tgt, psi_tgt, v_tgt, params)))
+
+
+def _wrap_2pi(a: float) -> float:
+    """`geometry.wrap_2pi` of one angle (rad)."""
+    a %= _TWO_PI
+    return 0.0 if a >= _TWO_PI else a
+
+
+def classify_tracks(own: ShipTrack, target: ShipTrack, params: ColregParams) -> Encounter:
+    """`classify` of one pair of `ShipTrack`s in scalar arithmetic (planners ask for every target each plan).
+
+    The same gate and sectors as `classify` (module docstring), without the array machinery; `params`
+    already scaled to the pair. Velocities from sog and cog, bearings from the headings.
+    """
+    dx, dy = target.x_n - own.x_n, target.y_n - own.y_n
+    rng = math.hypot(dx, dy)
+    if rng > params.r_colregs_2_m:
+        return Encounter.SAFE
+    cpa, tcpa = pair_cpa_tcpa(dx, dy, *relative_velocity(own, target))
+    if tcpa <= 0.0 or cpa >= params.r_risk_m:
+        return Encounter.SAFE
+    b = _wrap_2pi(_wrap_2pi(math.atan2(dy, dx)) - own.psi)
+    a = _wrap_2pi(_wrap_2pi(math.atan2(-dy, -dx)) - target.psi)
+    return sector_of(b, a, params)
+
+
+def sector_of(beta: float, alpha: float, params: ColregParams) -> Encounter:
+    """`sector` of one pair of bearings (rad, in [0, 2 pi)), in scalar arithmetic."""
+    b, a = beta, alpha
+    b180, a180 = math.pi - (math.pi - b) % _TWO_PI, math.pi - (math.pi - a) % _TWO_PI
+    p = params
+    if p.theta_ot_min_rad < b < p.theta_ot_max_rad and abs(a180) < p.theta_ot_rad:
+        return Encounter.OVERTAKEN
+    if p.theta_ot_min_rad < a < p.theta_ot_max_rad and abs(b180) < p.theta_ot_rad:
+        return Encounter.OVERTAKING
+    if abs(b180) < p.theta_ho_rad and abs(a180) < p.theta_ho_rad:
+        return Encounter.HEAD_ON
+    if p.theta_cr_rad <= b180 <= p.theta_ot_min_rad:
+        return Encounter.CROSSING_GIVE_WAY
+    return Encounter.CROSSING_STAND_ON

@@ -14,6 +14,8 @@ then the distance of that past closest point of the straight tracks. With zero r
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -77,3 +79,13 @@ def cpa_tcpa(
     tcpa = np.where(moving, -np.einsum("...i,...i->...", d, w) / np.where(moving, w2, 1.0), 0.0)
     closest = d + w * tcpa[..., None]
     return np.hypot(closest[..., 0], closest[..., 1]), tcpa
+
+
+def pair_cpa_tcpa(dx_m: float, dy_m: float, wx_mps: float, wy_mps: float) -> tuple[float, float]:
+    """`cpa_tcpa` of one pair in scalar arithmetic: target minus own position (m) and velocity (m/s), NED.
+
+    Returns (cpa_m, tcpa_s); TCPA = 0 and CPA = range when the relative speed is below `V_REL_EPS`.
+    """
+    w2 = wx_mps * wx_mps + wy_mps * wy_mps
+    tcpa = -(dx_m * wx_mps + dy_m * wy_mps) / w2 if w2 > V_REL_EPS**2 else 0.0
+    return math.hypot(dx_m + wx_mps * tcpa, dy_m + wy_mps * tcpa), tcpa

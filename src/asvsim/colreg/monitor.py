@@ -39,11 +39,17 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from asvsim.colreg._checks import finite_array, finite_float
-from asvsim.colreg.classify import Encounter, sector
-from asvsim.colreg.geometry import cpa_tcpa, wrap_2pi
+from asvsim.colreg.classify import Encounter, sector_of
+from asvsim.colreg.geometry import pair_cpa_tcpa
 from asvsim.colreg.params import ColregParams
 from asvsim.colreg.scores import EncounterSummary, channel_offset_m, encounter_scores, safety_score
-from asvsim.colreg.track import ShipTrack
+from asvsim.colreg.track import ShipTrack, relative_velocity
+
+
+def _wrap_2pi(angle: float) -> float:
+    """A scalar angle wrapped to [0, 2 pi), rad (`geometry.wrap_2pi`)."""
+    a = angle % (2.0 * math.pi)
+    return 0.0 if a >= 2.0 * math.pi else a
 
 
 def _wrap(angle: float) -> float:
@@ -151,25 +157,20 @@ class RuleMonitor:
         self._update_rule9(own)
         if not named:
             return {}
-        names = list(named)
-        p_t = np.array([[named[n].x_n, named[n].y_n] for n in names])
-        v_t = np.array([named[n].velocity for n in names])
-        psi_t = np.array([named[n].psi for n in names])
-        d = p_t - own.position
-        rng = np.hypot(d[:, 0], d[:, 1])
-        bearing = wrap_2pi(np.arctan2(d[:, 1], d[:, 0]))
-        beta = wrap_2pi(bearing - own.psi)
-        alpha = wrap_2pi(bearing + math.pi - psi_t)
-        cpa, tcpa = cpa_tcpa(own.position, own.velocity, p_t, v_t)
-        codes = sector(beta, alpha, self.params)
         live: dict[str, dict[str, Any]] = {}
-        for i, name in enumerate(names):
+        for name, tr in named.items():  # scalar arithmetic: 1-3 targets, every step
             tgt = self._targets.get(name)
             if tgt is None:
-                tgt = self._targets[name] = _Target(params=self.params.for_pair(own.length_m, named[name].length_m))
-            live[name] = self._step_target(tgt, t, own, float(rng[i]), float(alpha[i]), float(beta[i]),
-                                           float(cpa[i]), float(tcpa[i]), Encounter(int(codes[i])))
-            live[name].update(bearing_rad=float(bearing[i]), relative_bearing_rad=float(beta[i]))
+                tgt = self._targets[name] = _Target(params=self.params.for_pair(own.length_m, tr.length_m))
+            dx, dy = tr.x_n - own.x_n, tr.y_n - own.y_n
+            rng = math.hypot(dx, dy)
+            bearing = _wrap_2pi(math.atan2(dy, dx))
+            beta = _wrap_2pi(bearing - own.psi)
+            alpha = _wrap_2pi(bearing + math.pi - tr.psi)
+            cpa, tcpa = pair_cpa_tcpa(dx, dy, *relative_velocity(own, tr))
+            code = sector_of(beta, alpha, self.params)
+            live[name] = self._step_target(tgt, t, own, rng, alpha, beta, cpa, tcpa, code)
+            live[name].update(bearing_rad=bearing, relative_bearing_rad=beta)
         return live
 
     def _step_target(self, tgt: _Target, t: float, own: ShipTrack, rng: float, alpha: float, beta: float,

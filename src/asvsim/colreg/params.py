@@ -163,10 +163,25 @@ class ColregParams:
         return _scaled(self, finite_float(length_m, "length_m", positive=True))
 
     def for_pair(self, length_own_m: float, length_target_m: float) -> ColregParams:
-        """The parameters for an encounter of two ships: scaled to the longer of the two (m)."""
+        """The parameters for an encounter of two ships: scaled to the longer of the two (m).
+
+        Kept per (own, target) length on this instance: planners, the monitor and reactive ships ask
+        for every pair every step, and the `scaled` cache hashes every field.
+        """
+        cache: dict[tuple[float, float], ColregParams] | None = self.__dict__.get("_pair_cache")
+        if cache is None:
+            cache = {}
+            object.__setattr__(self, "_pair_cache", cache)
+        if type(length_own_m) is float and type(length_target_m) is float:  # others are checked first
+            hit = cache.get((length_own_m, length_target_m))
+            if hit is not None:
+                return hit
         a = finite_float(length_own_m, "length_own_m", positive=True)
         b = finite_float(length_target_m, "length_target_m", positive=True)
-        return self.scaled(max(a, b))
+        out = self.scaled(max(a, b))
+        if len(cache) < 1024:
+            cache[(a, b)] = out
+        return out
 
 
 @lru_cache(maxsize=1024)

@@ -36,6 +36,19 @@ class ShipTrack:
         object.__setattr__(self, "sog", finite_float(self.sog, "sog", minimum=0.0))
         object.__setattr__(self, "length_m", finite_float(self.length_m, "length_m", positive=True))
 
+    @classmethod
+    def trusted(cls, x_n: float, y_n: float, psi: float, sog: float, cog: float, length_m: float) -> ShipTrack:
+        """A ShipTrack from values already known to be valid floats (a world core's own state), unchecked.
+
+        For the per-step paths (the encounter harness reads every ship every control period); anything
+        from a user goes through the checked constructor.
+        """
+        track = object.__new__(cls)
+        for name, value in (("x_n", x_n), ("y_n", y_n), ("psi", psi), ("sog", sog), ("cog", cog),
+                            ("length_m", length_m)):  # fmt: skip
+            object.__setattr__(track, name, value)
+        return track
+
     @property
     def position(self) -> NDArray[np.float64]:
         """[x_n, y_n], m, world NED."""
@@ -58,3 +71,9 @@ def tracks_from_array(states: ArrayLike, lengths_m: ArrayLike) -> list[ShipTrack
         raise ValueError(f"lengths_m must have shape ({arr.shape[0]},), got {lengths.shape}")
     return [ShipTrack(float(r[0]), float(r[1]), float(r[2]), float(r[3]), float(r[4]), float(length))
             for r, length in zip(arr, lengths, strict=True)]
+
+
+def relative_velocity(own: ShipTrack, target: ShipTrack) -> tuple[float, float]:
+    """Target minus own velocity over ground (v_n, v_e), m/s, from sog and cog."""
+    return (target.sog * math.cos(target.cog) - own.sog * math.cos(own.cog),
+            target.sog * math.sin(target.cog) - own.sog * math.sin(own.cog))  # fmt: skip

@@ -225,11 +225,17 @@ def autopilot_commands(
     """
     consts = _kernel_constants(layout, gains)
     n = len(x)
-    chi = np.broadcast_to(np.asarray(course_rad, float), (n,))
-    spd = np.broadcast_to(np.asarray(speed_mps, float), (n,))
     x = np.ascontiguousarray(x, dtype=float)
     mem = np.ascontiguousarray(memory, dtype=float)
-    return _commands(x, np.ascontiguousarray(chi), np.ascontiguousarray(spd), mem, float(dt), *consts)
+    return _commands(x, _per_vessel(course_rad, n), _per_vessel(speed_mps, n), mem, float(dt), *consts)
+
+
+def _per_vessel(value: np.ndarray | float, n: int) -> np.ndarray:
+    """`value` as a contiguous (n,) float array (a scalar or a length-1 array broadcast)."""
+    a = np.asarray(value, float)
+    if a.shape == (n,) and a.flags.c_contiguous:
+        return a
+    return np.ascontiguousarray(np.broadcast_to(a, (n,)))
 
 
 _KIND_CODE = {"rudder": 0, "angle": 1, "differential": 2}

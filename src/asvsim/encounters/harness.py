@@ -52,7 +52,7 @@ from asvsim.encounters.radar_targets import RadarTargets, check_target_source, r
 from asvsim.encounters.targets import colreg_policy, track_of
 from asvsim.encounters.world import case_scene, channel_geometry
 from asvsim.planning.colav import PLANNERS, make_planner
-from asvsim.sim.npc import ship_records
+from asvsim.sim.npc import ship_records, vessel_record
 from asvsim.sim.scenario import VesselSpec
 from asvsim.sim.simulator import Simulator
 from asvsim.sim.types import CollisionInfo
@@ -298,14 +298,18 @@ class EncounterEpisode:
 
     def tracks(self) -> tuple[ShipTrack, list[ShipTrack]]:
         """The own ship and the targets now (ground truth, AIS-like)."""
+        if self._targets is None:  # read when asked (between monitor updates only the own ship is)
+            recs = ship_records(self.core, self.world)
+            self._targets = [track_of(recs[n]) for n in self.names]
         return self._own, self._targets
 
     def _observe(self, force_monitor: bool = False) -> None:
-        recs = ship_records(self.core, self.world)
-        self._own = track_of(recs[OWN])
-        self._targets = [track_of(recs[n]) for n in self.names]
+        self._own = track_of(vessel_record(self.core, self.world, 0))
+        self._targets: list[ShipTrack] | None = None
         t = self.t_s = self.core.time_s(self.world)
         if (force_monitor or self.k % self.monitor_every == 0) and t > self._last_monitor_t:
+            recs = ship_records(self.core, self.world)
+            self._targets = [track_of(recs[n]) for n in self.names]
             self.live = self.monitor.update(t, self._own, dict(zip(self.names, self._targets, strict=True)))
             self._last_monitor_t = t
             if self.keep_trajectory:

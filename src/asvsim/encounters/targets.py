@@ -9,6 +9,7 @@ keeps its plan).
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from asvsim.colreg.params import ColregParams
@@ -18,8 +19,14 @@ from asvsim.world.traffic import ReactivePolicy, ShipRecord
 
 
 def track_of(rec: ShipRecord) -> ShipTrack:
-    """A world-core ship record as a `ShipTrack` (speeds below zero, e.g. backing, count as 0)."""
-    return ShipTrack(rec.x_n, rec.y_n, rec.psi, max(0.0, rec.sog), rec.cog, rec.length)
+    """A world-core ship record as a `ShipTrack` (speeds below zero, e.g. backing, count as 0).
+
+    The record's values are the core's (checked finite after every step) and floats already, so the
+    track is built unchecked (`ShipTrack.trusted`); a non-finite or non-positive length still raises.
+    """
+    if not (rec.length > 0.0 and math.isfinite(rec.x_n + rec.y_n + rec.psi + rec.sog + rec.cog)):
+        return ShipTrack(rec.x_n, rec.y_n, rec.psi, max(0.0, rec.sog), rec.cog, rec.length)  # raises, naming it
+    return ShipTrack.trusted(rec.x_n, rec.y_n, rec.psi, max(0.0, rec.sog), rec.cog, float(rec.length))
 
 
 def colreg_policy(params: ColregParams | None = None, min_speed_mps: float = 0.0) -> ReactivePolicy:

@@ -23,6 +23,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from asvsim.sim.traffic_kernels import traffic_near
 from asvsim.sim.types import CollisionInfo
 from asvsim.world.collision import Contact, footprint_contact, grounding_contact
 from asvsim.world.scene import SemanticClass
@@ -70,16 +71,11 @@ def screen_contacts(
     # traffic
     tr = core.traffic_arrays()
     if tr["valid"].shape[1]:
-        w_rows = rows // V
         start = traffic0 if traffic0 is not None else core.traffic_poses(worlds, steps0[worlds] * core.physics_dt)
         end = core.traffic_poses(worlds, core.steps[worlds] * core.physics_dt)
-        sailed = np.repeat(np.hypot(end[..., 0] - start[..., 0], end[..., 1] - start[..., 1]), V, axis=0)
-        sweep = np.maximum(tr["speed"][w_rows] * (k * core.physics_dt), sailed)
-        reach = radius[:, None] + tr["radius"][w_rows] + travel[:, None] + sweep + _MARGIN_M
-        for pos, tp in ((p0, start), (p1, end)):
-            tp = np.repeat(tp, V, axis=0)
-            dist = np.hypot(tp[..., 0] - pos[:, None, 0], tp[..., 1] - pos[:, None, 1])
-            near |= np.any((dist < reach) & tr["valid"][w_rows], axis=1)
+        near |= traffic_near(np.ascontiguousarray(p0), np.ascontiguousarray(p1), radius, travel, start, end,
+                             tr["speed"][worlds], tr["radius"][worlds], tr["valid"][worlds], V,
+                             k * core.physics_dt, _MARGIN_M)  # fmt: skip
     # other vessels of the same world
     if V > 1:
         n = len(worlds)

@@ -46,6 +46,7 @@ from asvsim.dynamics.limits import SimulationDiverged, all_finite
 from asvsim.dynamics.shallow_water import MAX_DRAFT_DEPTH_RATIO
 from asvsim.sim.contacts import detect_contacts, screen_contacts
 from asvsim.sim.npc import GuidedTraffic, build_model_npcs, npc_env
+from asvsim.sim.traffic_kernels import linear_poses
 from asvsim.sim.types import CollisionInfo
 from asvsim.world.collision import StaticCollider
 from asvsim.world.scene import (
@@ -169,6 +170,7 @@ class WorldCore:
         self._npc_dyn: dict[str, VesselDynamics] = {}
         self._tr: dict[str, np.ndarray] = {}
         self._tr_dirty = True
+        self._special: list[tuple[int, int]] = []  # (world, traffic index) of non-straight traffic
         self.clear_geom: list[shapely.Geometry | None] = [None] * n
         self._chunkable = np.zeros(B, bool)
         self._backoff = np.zeros(B, np.int64)  # chunks a world still steps one by one after a near screen
@@ -346,6 +348,7 @@ class WorldCore:
                         speed[b, k] = o.speed_mps if o.motion == "waypoints" else 0.0
             self._tr = {"eta0": eta0, "speed": speed, "t0": t0, "radius": radius, "valid": valid,
                         "special": np.array(special, np.int64).reshape(-1, 2)}  # fmt: skip
+            self._special = special
             self._tr_dirty = False
         return self._tr
 
@@ -364,19 +367,15 @@ class WorldCore:
     def traffic_poses(self, worlds: np.ndarray, t: np.ndarray) -> np.ndarray:
         """(n, T, 3) traffic poses of `worlds` at their times t (n,), s (padding: zeros)."""
         tr = self.traffic_arrays()
-        e0 = tr["eta0"][worlds]
-        speed = tr["speed"][worlds]
-        d = speed * (np.asarray(t, float)[:, None] - tr["t0"][worlds])
-        out = e0.copy()
-        moving = speed != 0.0
-        out[..., 0] = np.where(moving, e0[..., 0] + d * np.cos(e0[..., 2]), e0[..., 0])
-        out[..., 1] = np.where(moving, e0[..., 1] + d * np.sin(e0[..., 2]), e0[..., 1])
-        if len(tr["special"]):
+        t = np.asarray(t, float)
+        out = linear_poses(tr["eta0"][worlds], tr["speed"][worlds], tr["t0"][worlds],
+                           t if t.ndim == 1 else np.full(len(worlds), float(t)))  # fmt: skip
+        if self._special:
             pos = {int(b): i for i, b in enumerate(worlds)}
-            for b, k in tr["special"]:
-                i = pos.get(int(b))
+            for b, k in self._special:
+                i = pos.get(b)
                 if i is not None:
-                    out[i, k] = self.traffic_pose(int(b), self.traffic[b][k], float(t[i]))
+                    out[i, k] = self.traffic_pose(b, self.traffic[b][k], float(t[i]))
         return out
 
     def dynamic_ids(self, b: int) -> dict[str, int]:

@@ -332,14 +332,17 @@ def _record(name: str, x: np.ndarray, surge: float, length: float) -> ShipRecord
                       math.remainder(psi + math.atan2(v, surge), 2 * math.pi), length)  # fmt: skip
 
 
+def vessel_record(core: WorldCore, b: int, v: int) -> ShipRecord:
+    """Vessel v (an own vessel, not traffic) of world b now."""
+    s = core.slot(b, v)
+    vs = core.vessel(s)
+    row = core.x[s : s + 1, : vs.dyn.state_size]
+    return _record(core.vessel_names[v], row[0], float(vs.dyn.speed_through_water(row)[0]), vs.length_m)
+
+
 def ship_records(core: WorldCore, b: int) -> dict[str, ShipRecord]:
     """Every vessel of world b now, by name: own vessels first, then traffic vessels (no buoys)."""
-    out: dict[str, ShipRecord] = {}
-    for v, name in enumerate(core.vessel_names):
-        s = core.slot(b, v)
-        vs = core.vessel(s)
-        row = core.x[s : s + 1, : vs.dyn.state_size]
-        out[name] = _record(name, row[0], float(vs.dyn.speed_through_water(row)[0]), vs.length_m)
+    out: dict[str, ShipRecord] = {name: vessel_record(core, b, v) for v, name in enumerate(core.vessel_names)}
     guided = {nm: (g, j) for g in core.guided.groups[b].values() for j, nm in enumerate(g.names)}
     t = core.time_s(b)
     for o in core.traffic[b]:

@@ -39,6 +39,7 @@ def _path(
     sign = 1.0 if delta > 0.0 else (-1.0 if delta < 0.0 else 0.0)
     turned = 0.0
     x, y = x0, y0
+    last_psi, c, s = math.nan, 0.0, 0.0
     for k in range(v_row.shape[0]):
         v = v_row[k]
         target = sign * (v / radius * _steerage(v, min_speed_mps, margin))
@@ -46,9 +47,11 @@ def _path(
             target = target + (r0 - target) * decay_yaw[k]
         turned += target * dt
         psi = psi0 + (min(turned, delta) if delta >= 0.0 else max(turned, delta))
+        if psi != last_psi:  # once the course is reached the heading holds: no new cos / sin
+            c, s, last_psi = math.cos(psi), math.sin(psi), psi
         step = v * dt
-        x += step * math.cos(psi)
-        y += step * math.sin(psi)
+        x += step * c
+        y += step * s
         xs[k], ys[k], psis[k] = x, y, psi
 
 
@@ -103,9 +106,10 @@ def candidate_clearances(
                   False, xf, yf, pf)  # fmt: skip
             x_end[a, b], y_end[a, b], psi_end[a, b] = xs[n_steps - 1], ys[n_steps - 1], ps[n_steps - 1]
             for i in range(nt):
-                best = np.inf
+                best = np.inf  # squared ranges; one square root at the end
                 for k in range(n_steps):
-                    best = min(best, math.hypot(xs[k] - tx[i, k], ys[k] - ty[i, k]),
-                               math.hypot(xf[k] - tx[i, k], yf[k] - ty[i, k]))  # fmt: skip
-                d_min[i, a, b] = best
+                    dx, dy = xs[k] - tx[i, k], ys[k] - ty[i, k]
+                    ex, ey = xf[k] - tx[i, k], yf[k] - ty[i, k]
+                    best = min(best, dx * dx + dy * dy, ex * ex + ey * ey)
+                d_min[i, a, b] = math.sqrt(best)
     return x_end, y_end, psi_end, d_min

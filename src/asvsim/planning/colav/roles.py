@@ -14,10 +14,10 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from asvsim.colreg.classify import Encounter, classify_one
-from asvsim.colreg.geometry import V_REL_EPS, cpa_tcpa
+from asvsim.colreg.classify import Encounter, classify_tracks
+from asvsim.colreg.geometry import cpa_tcpa, pair_cpa_tcpa
 from asvsim.colreg.params import ColregParams
-from asvsim.colreg.track import ShipTrack
+from asvsim.colreg.track import ShipTrack, relative_velocity
 
 
 @dataclass
@@ -46,27 +46,17 @@ class RoleMemory:
         out: list[Encounter] = []
         for i, tgt in enumerate(targets):
             p = self.pair_params(own, tgt)
-            rng = math.hypot(tgt.x_n - own.x_n, tgt.y_n - own.y_n)
+            dx, dy = tgt.x_n - own.x_n, tgt.y_n - own.y_n
             role = self.roles.get(i, Encounter.SAFE)
-            if role is not Encounter.SAFE and (rng > p.r_colregs_2_m or _tcpa(own, tgt) <= 0.0):
-                role = Encounter.SAFE
+            if role is not Encounter.SAFE and (math.hypot(dx, dy) > p.r_colregs_2_m
+                                               or pair_cpa_tcpa(dx, dy, *relative_velocity(own, tgt))[1] <= 0.0):
+                role = Encounter.SAFE  # the encounter ended: TCPA passed or out of the stage-2 range
             if role is Encounter.SAFE:
-                # beyond the stage-2 range `classify` gives SAFE (its range gate): skip the work there
-                if rng <= p.r_colregs_2_m:
-                    role = classify_one(own.position, own.psi, own.velocity, tgt.position, tgt.psi, tgt.velocity, p)
+                role = classify_tracks(own, tgt, p)
                 self.start_course[i] = own.cog
             self.roles[i] = role
             out.append(role)
         return out
-
-
-def _tcpa(own: ShipTrack, target: ShipTrack) -> float:
-    """TCPA (s) of the pair at constant velocity, as `colreg.geometry.cpa_tcpa` (0 when moving together)."""
-    dx, dy = target.x_n - own.x_n, target.y_n - own.y_n
-    wx = target.sog * math.cos(target.cog) - own.sog * math.cos(own.cog)
-    wy = target.sog * math.sin(target.cog) - own.sog * math.sin(own.cog)
-    w2 = wx * wx + wy * wy
-    return -(dx * wx + dy * wy) / w2 if w2 > V_REL_EPS**2 else 0.0
 
 
 def stand_on_may_act(own: ShipTrack, target: ShipTrack, params: ColregParams, turn_radius_lengths: float = 3.0) -> bool:
