@@ -706,7 +706,7 @@ class WorldCore:
         self._check_finite()
         near_w = screen_contacts(self, chunk_w, x0, steps0, k, traffic0)
         self._backoff[near_w] = _BACKOFF_CHUNKS
-        redo = np.union1d(near_w, slow_w).astype(np.int64)
+        redo = np.union1d(near_w, slow_w).astype(np.int64) if len(near_w) or len(slow_w) else near_w
         if len(near_w):
             rows = (near_w[:, None] * V + np.arange(V)[None, :]).ravel()
             self.x[rows] = x0[rows]
