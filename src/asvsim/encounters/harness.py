@@ -284,6 +284,7 @@ class EncounterEpisode:
         self.reached = False
         self.live: dict[str, Any] = {}
         self._last_monitor_t = -math.inf
+        self._targets: list[ShipTrack] | None = None
         self._observe(force_monitor=True)
 
     @property
@@ -305,7 +306,7 @@ class EncounterEpisode:
 
     def _observe(self, force_monitor: bool = False) -> None:
         self._own = track_of(vessel_record(self.core, self.world, 0))
-        self._targets: list[ShipTrack] | None = None
+        self._targets = None
         t = self.t_s = self.core.time_s(self.world)
         if (force_monitor or self.k % self.monitor_every == 0) and t > self._last_monitor_t:
             recs = ship_records(self.core, self.world)
