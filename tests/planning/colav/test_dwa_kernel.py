@@ -49,3 +49,12 @@ def test_straight_candidate_and_a_target_abeam_at_constant_range():
                                         np.array([[5.0, 0.0]]))  # fmt: skip
     assert x[0, 0] == pytest.approx(300.0) and y[0, 0] == pytest.approx(0.0) and psi[0, 0] == 0.0
     assert d[0, 0, 0] == pytest.approx(300.0)
+
+
+def test_sorted_unique_equals_numpy_unique():
+    from asvsim.planning.colav.dwa_colreg import _sorted_unique
+
+    rng = np.random.default_rng(3)
+    for n in (1, 2, 7, 30):
+        x = np.round(rng.uniform(-2, 2, n), 1)  # rounded: duplicates occur
+        np.testing.assert_array_equal(_sorted_unique(x), np.unique(x))

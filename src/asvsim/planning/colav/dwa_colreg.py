@@ -135,6 +135,7 @@ class ColregDWAPlanner:
 
     def __post_init__(self) -> None:
         self.memory = RoleMemory(self.params)
+        self._configs: dict[float, DWAConfig] = {}  # dwa_config per own length (m)
         self.yaw_rate = 0.0
         self.last_course: float | None = None
         self.last_heading: tuple[float, float] | None = None  # (t_s, psi) at the last plan
@@ -167,17 +168,19 @@ class ColregDWAPlanner:
     def plan(self, t_s: float, own: ShipTrack, targets: Sequence[ShipTrack], goal_n: np.ndarray) -> ColavCommand:
         """The cheapest clear candidate as a course and speed (see the module docstring)."""
         c = self.config
-        cfg = self.dwa_config(own.length_m)
+        cfg = self._configs.get(own.length_m)
+        if cfg is None:
+            cfg = self._configs[own.length_m] = self.dwa_config(own.length_m)
         v_lo, v_hi, w_lo, w_hi = dynamic_window(own.sog, self.yaw_rate, cfg)
         # linspace (not the paper's arange) so the window's ends, the present speed and omega = 0 are candidates
-        speeds = np.unique(np.concatenate([np.linspace(v_lo, v_hi, c.n_speeds), [min(max(own.sog, v_lo), v_hi)]]))
+        speeds = _sorted_unique(np.concatenate([np.linspace(v_lo, v_hi, c.n_speeds), [min(max(own.sog, v_lo), v_hi)]]))
         times = (np.arange(cfg.n_steps) + 1) * cfg.dt_s
         # the grid, omega = 0, and the omegas that command the goal's bearing and the last command's course
         extra = [0.0, float(wrap_pi(math.atan2(goal_n[1] - own.y_n, goal_n[0] - own.x_n) - own.psi)) / times[-1]]
         if self.last_course is not None:
             extra.append(float(wrap_pi(self.last_course - own.psi)) / times[-1])
         extra_in = [w for w in extra if w_lo <= w <= w_hi]
-        yaw_rates = np.unique(np.concatenate([np.linspace(w_lo, w_hi, c.n_yaw_rates), extra_in]))
+        yaw_rates = _sorted_unique(np.concatenate([np.linspace(w_lo, w_hi, c.n_yaw_rates), extra_in]))
         change = yaw_rates * times[-1]  # the commanded heading change of each candidate
         radius = c.turn_radius_lengths * own.length_m
         v_min = min(c.min_speed_mps, c.cruise_speed_mps)
@@ -250,3 +253,12 @@ class ColregDWAPlanner:
         self.yaw_rate = float(yaw_rates[iw])
         self.last_course = float(course[iv, iw])
         return ColavCommand(self.last_course, float(speeds[iv]))
+
+
+def _sorted_unique(values: np.ndarray) -> np.ndarray:
+    """`np.unique` of a small 1-D float array (sorted, exact duplicates removed), without its overhead."""
+    a = np.sort(values)
+    keep = np.empty(len(a), bool)
+    keep[:1] = True
+    np.not_equal(a[1:], a[:-1], out=keep[1:])
+    return a[keep]
