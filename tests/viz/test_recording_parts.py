@@ -129,3 +129,30 @@ def test_frame_text_is_codecs_frame_json_text_for_moving_and_kept_hulls():
         assert got == frame_json_text(f)
         assert json.loads(got) == frame_to_json(f)
         sim.step(30)
+
+
+def test_hull_footprints_are_hull_footprint_of_each_size_and_pose_bit_for_bit():
+    from asvsim.world.scene import hull_footprint, hull_footprints
+
+    rng = np.random.default_rng(7)
+    sizes = [(float(a), float(b)) for a, b in rng.uniform(0.5, 80.0, (40, 2))] + [(3, 1)]
+    eta = np.c_[rng.uniform(-3e3, 3e3, (41, 2)), rng.uniform(-20.0, 20.0, 41)]
+    for shape in ("hull", "box"):
+        got = hull_footprints(sizes, eta, shape)
+        want = np.stack([hull_footprint(lb[0], lb[1], e, shape) for lb, e in zip(sizes, eta, strict=True)])
+        np.testing.assert_array_equal(got, want)
+    with pytest.raises(ValueError, match="length and beam"):
+        hull_footprints([(1.0, 0.0)], eta[:1])
+
+
+def test_the_sampler_poses_are_the_cores_traffic_poses_and_ids():
+    from asvsim.viz.sampling import _traffic_pose
+
+    sim = Simulator.from_scenario("port", seed=0)
+    core, sampler = sim.core, FrameSampler(sim, sim.vessel_names[0])
+    for _ in range(3):
+        t = core.time_s(0)
+        for o in core.traffic[0]:
+            np.testing.assert_array_equal(_traffic_pose(core, o, t), core.traffic_pose(0, o, t))
+        assert sampler._ids() == core.dynamic_ids(0)
+        sim.step(50)

@@ -188,16 +188,30 @@ def _is_image(capture: Any) -> bool:
     return any(getattr(capture, k, None) is not None for k in ("rgb", "depth_planar", "ids"))
 
 
+_DATA_TYPES: list[Any] = []
+
+
+def _data_types() -> list[Any]:
+    """The sensor data classes `sensor_data` sorts by: LidarData, RadarData, ImuData, CameraCaptures.
+
+    Imported at the first call (not with this module) and kept.
+    """
+    if not _DATA_TYPES:
+        from asvsim.sensors.camera.data import CameraCaptures
+        from asvsim.sensors.imu.data import ImuData
+        from asvsim.sensors.lidar.data import LidarData
+        from asvsim.sensors.radar.data import RadarData
+
+        _DATA_TYPES[:] = [LidarData, RadarData, ImuData, CameraCaptures]
+    return _DATA_TYPES
+
+
 def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
     """The latest data of the ego's attached sensors by kind: lidar, radar, cameras, gnss, imu.
 
     cameras: name -> `CameraData` of every camera capture with an RGB, depth or segmentation image.
     """
-    from asvsim.sensors.camera.data import CameraCaptures
-    from asvsim.sensors.imu.data import ImuData
-    from asvsim.sensors.lidar.data import LidarData
-    from asvsim.sensors.radar.data import RadarData
-
+    LidarData, RadarData, ImuData, CameraCaptures = _data_types()  # noqa: N806 - classes
     out: dict[str, Any] = {"lidar": None, "radar": None, "cameras": {}, "gnss": None, "imu": None}
     for sensor in sim.sensors(ego).values():
         data = _latest(sensor)

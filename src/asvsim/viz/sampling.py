@@ -18,8 +18,33 @@ from typing import Any
 
 import numpy as np
 
+from asvsim.sim.core import VesselSlot
 from asvsim.viz.frame import FrameInputs, from_simulator, radar_display
-from asvsim.world.scene import SceneObject, SemanticClass
+from asvsim.world.scene import SceneObject, SemanticClass, hull_footprints
+from asvsim.world.traffic import TrafficObject
+
+
+def _key(pose: np.ndarray, ident: int) -> bytes:
+    """What a kept object is recognised by: its pose's bytes and its instance id."""
+    return pose.tobytes() + ident.to_bytes(8, "little", signed=True)
+
+
+def _plain_hull(owner: Any) -> bool:
+    """True if the outline of `owner` is `hull_footprint(owner.length_m, owner.beam_m, pose)`.
+
+    Vessels (`VesselSlot.hull`) and traffic ships (`TrafficObject.footprint_at_pose`, not buoys),
+    where their classes do not override those methods.
+    """
+    if isinstance(owner, TrafficObject):
+        return type(owner).footprint_at_pose is TrafficObject.footprint_at_pose and not owner.is_buoy
+    return isinstance(owner, VesselSlot) and type(owner).hull is VesselSlot.hull
+
+
+def _traffic_pose(core: Any, o: TrafficObject, t: float) -> np.ndarray:
+    """`core.traffic_pose(0, o, t)` as floats; the start pose itself (not a copy) of objects that stay there."""
+    if o.motion == "static" or (o.speed_mps == 0.0 and o.motion not in ("model", "guided")):
+        return np.asarray(o.eta0_n, float)
+    return np.asarray(core.traffic_pose(0, o, t), float)
 
 
 class FrameSampler:
@@ -38,35 +63,71 @@ class FrameSampler:
         self._kept: dict[str, tuple[Any, bytes, SceneObject]] = {}
         if self._core is not None:
             self._slot = self._core.slot(0, list(self._core.vessel_names).index(ego))
+            self._vessel_slots = [self._core.slot(0, v) for v in range(len(self._core.vessel_names))]
+        self._ids_of: tuple[Any, Any, dict[str, int]] | None = None
 
-    def _object(self, name: str, owner: Any, pose: np.ndarray, ident: int, make: Any) -> SceneObject:
-        """The SceneObject of `owner` at `pose`, kept while the owner, its pose and its id stay the same."""
-        key = pose.tobytes() + ident.to_bytes(8, "little", signed=True)
+    def _ids(self) -> dict[str, int]:
+        """`core.dynamic_ids(0)`, kept while world 0's static part and traffic plan are the same objects."""
+        core: Any = self._core
+        world, traffic = core.worlds[0], core.traffic[0]
+        kept = self._ids_of
+        if kept is None or kept[0] is not world or kept[1] is not traffic:
+            kept = self._ids_of = (world, traffic, core.dynamic_ids(0))
+        return kept[2]
+
+    def _poses(self) -> list[tuple[str, Any, np.ndarray, int]]:
+        """(name, owner, pose (3,) x_n, y_n, psi, instance id) of the vessels then the traffic, now."""
+        core: Any = self._core
+        t = core.time_s(0)
+        ids = self._ids()
+        x = core.x
+        out = [(name, core.vessel(s), x[s, 0:3].copy(), ids[name])
+               for name, s in zip(core.vessel_names, self._vessel_slots, strict=True)]  # fmt: skip
+        out += [(o.name, o, _traffic_pose(core, o, t), ids[o.name]) for o in core.traffic[0]]
+        return out
+
+    def _kept_object(self, name: str, owner: Any, pose: np.ndarray, ident: int) -> SceneObject | None:
+        """The SceneObject kept for `name` if its owner, pose and id are the same, else None."""
         kept = self._kept.get(name)
-        if kept is not None and kept[0] is owner and kept[1] == key:
+        if kept is not None and kept[0] is owner and kept[1] == _key(pose, ident):
             return kept[2]
-        obj = make()
-        self._kept[name] = (owner, key, obj)
+        return None
+
+    def _keep(self, name: str, owner: Any, pose: np.ndarray, ident: int, footprint: np.ndarray | None) -> SceneObject:
+        """A new SceneObject of a vessel (`VesselSlot`) or traffic object at `pose`, kept for `name`.
+
+        `footprint`: its outline at `pose` if already worked out, else None (the owner's own).
+        """
+        if isinstance(owner, TrafficObject):
+            fp = owner.footprint_at_pose(pose) if footprint is None else footprint
+            obj = SceneObject(ident, name, owner.semantic, fp, -owner.height_m, owner.draft_m, static=False)
+        else:
+            fp = owner.hull(pose) if footprint is None else footprint
+            obj = SceneObject(ident, name, SemanticClass.VESSEL, fp, -owner.air_draft_m, owner.draft_m, static=False)
+        self._kept[name] = (owner, _key(pose, ident), obj)
         return obj
 
     def hulls(self) -> tuple[SceneObject, ...]:
-        """`sim.dynamic_objects()`: vessels then traffic at their poses now."""
-        core = self._core
-        if core is None:
+        """`sim.dynamic_objects()`: vessels then traffic at their poses now.
+
+        Objects whose pose or id changed are made again; the outlines of those that are plain
+        hulls (`scene.hull_footprint` of their length and beam) in one pass (`hull_footprints`).
+        """
+        if self._core is None:
             return tuple(self.sim.dynamic_objects())
-        t = core.time_s(0)
-        ids = core.dynamic_ids(0)
-        out = []
-        for v, name in enumerate(core.vessel_names):
-            vs = core.vessel(core.slot(0, v))
-            eta = core.x[core.slot(0, v), 0:3].copy()
-            out.append(self._object(name, vs, eta, ids[name], lambda vs=vs, eta=eta, name=name: SceneObject(
-                ids[name], name, SemanticClass.VESSEL, vs.hull(eta), -vs.air_draft_m, vs.draft_m, static=False)))
-        for o in core.traffic[0]:
-            pose = np.asarray(core.traffic_pose(0, o, t), float)
-            out.append(self._object(o.name, o, pose, ids[o.name], lambda o=o, pose=pose: SceneObject(
-                ids[o.name], o.name, o.semantic, o.footprint_at_pose(pose), -o.height_m, o.draft_m, static=False)))
-        return tuple(out)  # fmt: skip
+        poses = self._poses()
+        out = [self._kept_object(*p) for p in poses]
+        new = [k for k, o in enumerate(out) if o is None]
+        if new:
+            ships = [k for k in new if _plain_hull(poses[k][1])]
+            outlines: dict[int, np.ndarray] = {}
+            if ships:
+                sizes = [(float(poses[k][1].length_m), float(poses[k][1].beam_m)) for k in ships]
+                fps = hull_footprints(sizes, np.array([poses[k][2] for k in ships]))
+                outlines = dict(zip(ships, fps, strict=True))
+            for k in new:
+                out[k] = self._keep(*poses[k], outlines.get(k))
+        return tuple(o for o in out if o is not None)
 
     def frame(
         self,

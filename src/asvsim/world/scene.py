@@ -45,7 +45,7 @@ import hashlib
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Any, Literal
 
 import numpy as np
@@ -286,6 +286,30 @@ def hull_footprint(length: float, beam: float, eta_n: np.ndarray, shape: HullSha
     y = eta[:, 1:2] + s * o[:, 0] + c * o[:, 1]
     out = np.stack([x, y], axis=-1)
     return out[0] if single else out
+
+
+@lru_cache(maxsize=64)
+def _outline_b(length: float, beam: float, shape: HullShape) -> tuple[tuple[float, float], ...]:
+    """`_hull_outline_b`'s points as Python floats, kept for each size and shape."""
+    return tuple((float(x), float(y)) for x, y in _hull_outline_b(length, beam, shape).tolist())
+
+
+def hull_footprints(sizes_m: Sequence[tuple[float, float]], eta_n: np.ndarray, shape: HullShape = "hull") -> np.ndarray:
+    """Outlines (N, P, 2) of N hulls of (length, beam) `sizes_m` (m) at poses `eta_n` ((N, 3): x_n, y_n, psi).
+
+    Row k is `hull_footprint(*sizes_m[k], eta_n[k], shape)`, the same operations on each value
+    (so the same bits), for N hulls of different sizes in one pass; world NED, metres.
+    """
+    for length, beam in sizes_m:
+        if not (length > 0 and beam > 0):
+            raise ValueError(f"hull: length and beam must be > 0, got {length}, {beam}")
+    eta = np.asarray(eta_n, dtype=float).reshape(-1, 3)
+    cos, sin = np.cos(eta[:, 2]).tolist(), np.sin(eta[:, 2]).tolist()  # as `hull_footprint` has them
+    rows = []
+    for (length, beam), (x, y, _), c, s in zip(sizes_m, eta.tolist(), cos, sin, strict=True):
+        # Python floats: the same IEEE operations, in the same order, as `hull_footprint`'s arrays
+        rows += [(x + c * ox - s * oy, y + s * ox + c * oy) for ox, oy in _outline_b(float(length), float(beam), shape)]
+    return np.array(rows, dtype=float).reshape(len(eta), -1, 2)
 
 
 def hull_mesh(
