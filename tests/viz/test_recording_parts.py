@@ -156,3 +156,27 @@ def test_the_sampler_poses_are_the_cores_traffic_poses_and_ids():
             np.testing.assert_array_equal(_traffic_pose(core, o, t), core.traffic_pose(0, o, t))
         assert sampler._ids() == core.dynamic_ids(0)
         sim.step(50)
+
+
+def test_moved_hull_text_is_hull_text_for_ships_buoys_holes_and_odd_numbers():
+    import json
+
+    from asvsim.viz.frame_json import hull_text, moved_hull_text, points_text
+    from asvsim.world.scene import SceneObject, SemanticClass
+
+    sim = Simulator.from_scenario("port", seed=0)
+    sim.set_controls(sim.vessel_names[0], 0.9, 0.6)
+    ring = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0]])
+    odd = (SceneObject(7, 'q"uay', SemanticClass.PIER, ring * 1e-7, -2.5, 1e300, static=True),
+           SceneObject(8, "nan", SemanticClass.BUOY, np.array([[np.nan, 1.0], [np.inf, -np.inf], [1.0, 2.0]]), 0, 1),
+           SceneObject(9, "holed", SemanticClass.PIER, ring, 0.0, 1.0, holes_n=(ring[::-1] * 0.5,)),
+           SceneObject(10, "ints", SemanticClass.BUOY, np.array([[1, 2], [3, 4], [5, 6]]), -1, 2),
+           SceneObject(11, "none", SemanticClass.BUOY, np.zeros((0, 2)), -1.0, 2.0))  # fmt: skip
+    for _ in range(3):
+        for h in sim.dynamic_objects() + odd:
+            assert moved_hull_text(h) == hull_text(h), h.name
+        sim.step(40)
+    rows = [[1.5, -2.25], [1e-9, 123456.789012345]]
+    assert points_text(rows) == json.dumps(rows)
+    assert points_text([]) is None and points_text([[1.0, float("nan")]]) is None
+    assert points_text([[1.0, 2.0, 3.0]]) is None

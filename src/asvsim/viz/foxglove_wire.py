@@ -16,7 +16,7 @@ from __future__ import annotations
 import struct
 import sys
 from collections.abc import Sequence
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any
 
 import numpy as np
@@ -57,8 +57,9 @@ def ld(field: int, payload: bytes) -> bytes:
     return key(field, _LEN) + varint(len(payload)) + payload
 
 
+@lru_cache(maxsize=256)
 def text(field: int, value: str) -> bytes:
-    """A string field (UTF-8)."""
+    """A string field (UTF-8); the last ones kept (frame ids, formats, names repeat every sample)."""
     return ld(field, value.encode("utf-8"))
 
 
@@ -72,8 +73,12 @@ def fixed32(field: int, value: int) -> bytes:
     return key(field, _FIXED32) + struct.pack("<I", int(value))
 
 
+@lru_cache(maxsize=16)
 def timestamp(field: int, ns: int) -> bytes:
-    """A google.protobuf.Timestamp field of `ns` nanoseconds (>= 0)."""
+    """A google.protobuf.Timestamp field of `ns` nanoseconds (>= 0).
+
+    The last ones are kept: the messages of one sample share their timestamp.
+    """
     sec, nsec = divmod(int(ns), 1_000_000_000)
     return ld(field, b"\x08" + varint(sec) + b"\x10" + varint(nsec))
 

@@ -2,12 +2,15 @@
 
 A run's frames repeat most hulls (buoys, moored traffic, a vessel at rest); `FrameSampler` hands
 the same `SceneObject` for a hull whose pose did not change, so the text of each hull is kept by
-the object itself (no key to build from its footprint) and only moved hulls are written again.
+the object itself (no key to build from its footprint) and only moved hulls are written again. A
+moved hull's text is its footprint's numbers between the text before and after them, which stays
+the same while the hull's id, name, class, z range and being static do (`hull_text_parts`).
 """
 
 from __future__ import annotations
 
 import json
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -34,6 +37,39 @@ def hull_text(o: SceneObject) -> str:
     })  # fmt: skip
 
 
+@lru_cache(maxsize=256)
+def hull_text_parts(
+    ident: int, name: str, semantic: int, z_top: float, z_bottom: float, static: bool
+) -> tuple[str, str]:
+    """`hull_text` of a hull without holes before and after its footprint's list (`codec` keys and order)."""
+    head = json.dumps({"id": ident, "name": name, "semantic": semantic})
+    tail = json.dumps({"holes_n": [], "z_top": z_top, "z_bottom": z_bottom, "static": static})
+    return head[:-1] + ', "footprint_n": ', ", " + tail[1:]
+
+
+def points_text(points: list[list[float]]) -> str | None:
+    """`json.dumps(points)` of (P >= 1, 2) finite Python floats; None for anything else (not finite, empty, ...)."""
+    if not points or any(len(p) != 2 for p in points):
+        return None
+    r = float.__repr__
+    try:
+        out = "[[" + "], [".join([r(x) + ", " + r(y) for x, y in points]) + "]]"
+    except TypeError:  # not floats
+        return None
+    return None if "n" in out else out  # "nan", "inf": json writes NaN, Infinity
+
+
+def moved_hull_text(o: SceneObject) -> str:
+    """`hull_text(o)`, made from `hull_text_parts` and `points_text` where they apply."""
+    if len(o.holes_n) == 0:
+        fp = points_text(np.asarray(o.footprint_n, float).tolist())
+        if fp is not None:
+            head, tail = hull_text_parts(int(o.instance_id), o.name, int(o.semantic), float(o.z_top),
+                                         float(o.z_bottom), bool(o.static))  # fmt: skip
+            return head + fp + tail
+    return hull_text(o)
+
+
 class FrameText:
     """`codec.frame_json_text(f)` for the frames of one run, the text of repeated hull objects kept.
 
@@ -52,7 +88,7 @@ class FrameText:
         if len(self._hulls) >= self.keep:
             for k in list(self._hulls)[: self.keep // 2]:
                 del self._hulls[k]
-        text = hull_text(o)
+        text = moved_hull_text(o)
         self._hulls[id(o)] = (o, text)  # the object is held, so its id is not reused while kept
         return text
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Sequence
+from itertools import accumulate
 
 import numpy as np
 from numba import njit
@@ -148,8 +149,7 @@ def hull_boxes(hulls: Sequence[SceneObject]) -> HullBoxes:
     if n == 0:
         return HullBoxes(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
     fps = [h.footprint_n for h in hulls]
-    start = np.zeros(n + 1, np.int64)
-    np.cumsum([len(f) for f in fps], out=start[1:])
+    start = np.array([0, *accumulate(len(f) for f in fps)], np.int64)  # Python sums: no NumPy call per step
     z = np.array([(h.z_top, h.z_bottom) for h in hulls], float)
     centre, size, psi = _boxes(np.concatenate(fps).astype(float, copy=False).reshape(-1, 2), start, z)
     return HullBoxes(centre, size, psi)
