@@ -180,3 +180,31 @@ def test_moved_hull_text_is_hull_text_for_ships_buoys_holes_and_odd_numbers():
     assert points_text(rows) == json.dumps(rows)
     assert points_text([]) is None and points_text([[1.0, float("nan")]]) is None
     assert points_text([[1.0, 2.0, 3.0]]) is None
+
+
+def test_the_recorders_trail_is_the_last_positions_and_frames_keep_theirs(monkeypatch):
+    from asvsim.viz import recorder
+
+    monkeypatch.setattr(recorder, "TRAIL_FRAMES", 3)
+    sim = Simulator.from_scenario("port", seed=0)
+    ego = sim.vessel_names[0]
+    sim.set_controls(ego, 0.9, 0.6)
+    caps = []
+
+    class Keep:
+        def write(self, c):
+            caps.append(c)
+
+        def close(self):
+            pass
+
+    rec = recorder.RunRecorder(sim, [Keep()], rate_hz=10.0, background=False)
+    seen = []
+    for _ in range(17):  # the buffer (2 x 3 rows) is replaced several times
+        seen.append(sim.vessel_state(ego).eta_n[:2].copy())
+        rec.capture()
+        sim.step(rec.steps_to_next_frame())
+    assert len(caps) == 17
+    for k, cap in enumerate(caps):
+        np.testing.assert_array_equal(cap.frame.trail_n, np.array(seen[max(0, k - 2) : k + 1]))
+        assert not cap.frame.trail_n.flags.writeable

@@ -47,8 +47,9 @@ def varint(n: int) -> bytes:
     return bytes(out)
 
 
+@cache
 def key(field: int, wire: int) -> bytes:
-    """The key of field number `field` with wire type `wire`."""
+    """The key of field number `field` with wire type `wire` (kept: the schemas have few)."""
     return varint((field << 3) | wire)
 
 
@@ -252,7 +253,7 @@ def point_cloud_head(frame_id: str, fields: Sequence[tuple[str, int, int]], stri
 
 def point_cloud(ns: int, head: bytes, data: bytes) -> bytes:
     """foxglove.PointCloud: timestamp, the constant `head` (`point_cloud_head`) and the point bytes."""
-    return b"".join((timestamp(1, ns), head, ld(6, data)))
+    return b"".join((timestamp(1, ns), head, key(6, _LEN), varint(len(data)), data))  # `data` copied once
 
 
 def compressed_image(ns: int, frame_id: str, data: bytes, fmt: str) -> bytes:

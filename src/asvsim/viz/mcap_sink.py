@@ -103,11 +103,13 @@ class McapSink:
         self._ch = ch
         self._fg = foxglove
         self._channels: dict[str, Any] = {}
+        self._bases: dict[str, Any] = {}
         self.messages = 0
         self._is_new = NewData()
         self._style_key: np.ndarray | None = None
         self._style = np.zeros((0, 4))
         self._frame_text = FrameText()
+        self._frame_base: Any = None
         self._cloud_head = wire.point_cloud_head(WORLD_FRAME, CLOUD_FIELDS, _POINT.itemsize)
         self._write_static(scene)
 
@@ -185,7 +187,11 @@ class McapSink:
         return c
 
     def _send(self, name: str, topic: str, data: bytes, ns: int) -> None:
-        self._raw(name, topic).base.log(data, ns, None)
+        """Log the protobuf bytes of one Foxglove message `name` on `topic` at `ns` (the channel's base kept)."""
+        base = self._bases.get(topic)
+        if base is None:
+            base = self._bases[topic] = self._raw(name, topic).base
+        base.log(data, ns, None)
         self.messages += 1
 
     def _rgba(self, capture: Capture) -> np.ndarray:
@@ -203,7 +209,7 @@ class McapSink:
         t = f.time_s
         ns = self._ns(t)
         ego = f.ego_name
-        x, y, psi = (float(v) for v in f.ego_eta_n[:3])
+        x, y, psi = np.asarray(f.ego_eta_n[:3], float).tolist()
         q = (0.0, 0.0, math.sin(psi / 2), math.cos(psi / 2))
         self._send("FrameTransforms", "/tf", wire.frame_transforms(ns, WORLD_FRAME, ego, (x, y, 0.0), q), ns)
         boxes = capture.boxes
@@ -231,7 +237,9 @@ class McapSink:
         for text in capture.events:
             level = wire.LOG_WARNING if text.startswith("collision") else wire.LOG_INFO
             self._send("Log", "/events", wire.log(ns, level, text, "asvsim"), ns)
-        self._channel("json", "/asvsim/frame").base.log(self._frame_text(f).encode("utf-8"), ns, None)
+        if self._frame_base is None:
+            self._frame_base = self._channel("json", "/asvsim/frame").base
+        self._frame_base.log(self._frame_text(f).encode("utf-8"), ns, None)
         self.messages += 1
 
     def close(self) -> None:

@@ -330,12 +330,21 @@ class RunRecorder:
         self._pending.append(str(text))
 
     def _trail_add(self, x: float, y: float) -> np.ndarray:
+        """Add (x_n, y_n) to the trail; the last `TRAIL_FRAMES` points (T, 2), m, as a read-only view.
+
+        Rows once written are never written again: a full buffer is replaced by a new one (the
+        frames keep their views of the old), so no copy per sample is needed.
+        """
         if self._trail_n == len(self._trail):
-            self._trail[:TRAIL_FRAMES] = self._trail[TRAIL_FRAMES:]
-            self._trail_n = TRAIL_FRAMES
-        self._trail[self._trail_n] = (x, y)
-        self._trail_n += 1
-        return self._trail[max(0, self._trail_n - TRAIL_FRAMES) : self._trail_n].copy()
+            fresh = np.zeros_like(self._trail)
+            fresh[:TRAIL_FRAMES] = self._trail[len(self._trail) - TRAIL_FRAMES :]
+            self._trail, self._trail_n = fresh, TRAIL_FRAMES
+        n = self._trail_n
+        self._trail[n, 0], self._trail[n, 1] = x, y
+        self._trail_n = n + 1
+        view = self._trail[max(0, n + 1 - TRAIL_FRAMES) : n + 1]
+        view.flags.writeable = False
+        return view
 
     def _waypoint_events(self, eta: np.ndarray, values: dict[str, float]) -> list[str]:
         """Events 'waypoint k reached', for each waypoint (in order) now within `waypoint_radius_m`.
