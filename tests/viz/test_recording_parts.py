@@ -208,3 +208,10 @@ def test_the_recorders_trail_is_the_last_positions_and_frames_keep_theirs(monkey
     for k, cap in enumerate(caps):
         np.testing.assert_array_equal(cap.frame.trail_n, np.array(seen[max(0, k - 2) : k + 1]))
         assert not cap.frame.trail_n.flags.writeable
+
+
+def test_the_rerun_vessels_fill_mode_is_the_solid_of_the_name():
+    import rerun as rr
+
+    by_name = rr.components.FillModeBatch(["solid"] * 3).as_arrow_array()
+    assert rr.components.FillModeBatch([rr.components.FillMode.Solid] * 3).as_arrow_array() == by_name

@@ -32,27 +32,30 @@ def _radar_half_rgb(a: np.ndarray, echo: np.ndarray) -> np.ndarray:  # pragma: n
 
     float32 throughout, in `panels._half`'s order: each row's pair averaged (halves added), then
     the two rows' results averaged; a pixel > 0 is coloured min(v, 1) * echo (truncated), NaN and
-    pixels <= 0 are black.
+    pixels <= 0 are black. Without branches (each row's levels clipped to [0, 1] first, 0 giving
+    black), so that the loops vectorise.
     """
     h, w = a.shape[0] // 2, a.shape[1] // 2
-    out = np.zeros((h, w, 3), np.uint8)
+    out = np.empty((h, w, 3), np.uint8)
     half = np.float32(0.5)
     one = np.float32(1.0)
+    zero = np.float32(0.0)
     e0, e1, e2 = echo[0], echo[1], echo[2]
+    level = np.empty(w, np.float32)
     for i in range(h):
-        r0 = 2 * i
-        r1 = r0 + 1
+        r0, r1 = a[2 * i], a[2 * i + 1]
         for j in range(w):
-            c0 = 2 * j
-            top = a[r0, c0] * half + a[r0, c0 + 1] * half
-            bottom = a[r1, c0] * half + a[r1, c0 + 1] * half
+            top = r0[2 * j] * half + r0[2 * j + 1] * half
+            bottom = r1[2 * j] * half + r1[2 * j + 1] * half
             v = top * half + bottom * half
-            if v > np.float32(0.0):
-                if v > one:
-                    v = one
-                out[i, j, 0] = np.uint8(v * e0)
-                out[i, j, 1] = np.uint8(v * e1)
-                out[i, j, 2] = np.uint8(v * e2)
+            v = v if v > zero else zero  # NaN too
+            level[j] = v if v < one else one
+        row = out[i]
+        for j in range(w):
+            v = level[j]
+            row[j, 0] = np.uint8(v * e0)
+            row[j, 1] = np.uint8(v * e1)
+            row[j, 2] = np.uint8(v * e2)
     return out
 
 

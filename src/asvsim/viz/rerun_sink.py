@@ -35,7 +35,8 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from functools import lru_cache
 from typing import Any
 
 import numpy as np
@@ -212,12 +213,12 @@ class RerunSink:
             self._time_at = self._now
         self.rec.log(entity, archetype)
 
-    def _series_names(self, entity: str, names: list[str]) -> None:
+    def _series_names(self, entity: str, names: Sequence[str]) -> None:
         if entity not in self._plot_names:
             self._plot_names.add(entity)
             self.rec.log(entity, self._rr.SeriesLines(names=names), static=True)
 
-    def _scalars(self, entity: str, t: float, names: list[str], values: Any) -> None:
+    def _scalars(self, entity: str, t: float, names: Sequence[str], values: Any) -> None:
         self._series_names(entity, names)
         self._columns(entity, self._rr.Scalars).add(t, scalars=np.asarray(values, np.float64).reshape(-1))
 
@@ -231,7 +232,8 @@ class RerunSink:
         if f.hulls:
             boxes = capture.boxes
             colours, labels = capture.hull_style
-            self._columns("world/vessels", rr.Boxes3D, {"fill_mode": "solid"}, _boxes_from_headings).add(
+            solid = rr.components.FillMode.Solid  # "solid", without the SDK's name matching per row
+            self._columns("world/vessels", rr.Boxes3D, {"fill_mode": solid}, _boxes_from_headings).add(
                 t, centers=boxes.centre_n, half_sizes=0.5 * boxes.size_m, psi=boxes.psi_rad, colors=colours,
                 labels=labels,
             )  # fmt: skip
@@ -255,7 +257,7 @@ class RerunSink:
         motion = [f.speed_over_ground_mps, float(np.degrees(psi)) % 360.0, float(np.degrees(f.ego_nu_b[2]))]
         self._scalars(f"plots/{ego}/motion", t, ["SOG m/s", "heading deg", "yaw rate deg/s"], motion)
         if f.commands:
-            names = [f"{q}_{k}" for k in range(len(f.commands)) for q in ("thrust", "angle")]
+            names = _command_names(len(f.commands))
             self._scalars(f"plots/{ego}/commands", t, names, [v for pair in f.commands for v in pair])
         g = capture.gnss
         if g is not None and self._is_new("gnss", g) and getattr(g, "is_valid", True):
@@ -334,6 +336,12 @@ def _boxes_from_headings(data: dict) -> dict:
     psi = data.pop("psi")
     data["quaternions"] = np.c_[np.zeros((len(psi), 2)), np.sin(0.5 * psi), np.cos(0.5 * psi)]
     return data
+
+
+@lru_cache(maxsize=8)
+def _command_names(n: int) -> tuple[str, ...]:
+    """Series names of `n` thrusters' commands: thrust_0, angle_0, thrust_1, ..."""
+    return tuple(f"{q}_{k}" for k in range(n) for q in ("thrust", "angle"))
 
 
 def _free_port() -> int:
