@@ -154,7 +154,7 @@ def test_the_sampler_poses_are_the_cores_traffic_poses_and_ids():
         t = core.time_s(0)
         for o in core.traffic[0]:
             np.testing.assert_array_equal(_traffic_pose(core, o, t), core.traffic_pose(0, o, t))
-        assert sampler._ids() == core.dynamic_ids(0)
+        assert {k: v[0] for k, v in sampler._ids().items()} == core.dynamic_ids(0)
         sim.step(50)
 
 

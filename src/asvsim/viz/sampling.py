@@ -24,11 +24,6 @@ from asvsim.world.scene import SceneObject, SemanticClass, hull_footprints
 from asvsim.world.traffic import TrafficObject
 
 
-def _key(pose: np.ndarray, ident: int) -> bytes:
-    """What a kept object is recognised by: its pose's bytes and its instance id."""
-    return pose.tobytes() + ident.to_bytes(8, "little", signed=True)
-
-
 def _plain_hull(owner: Any) -> bool:
     """True if the outline of `owner` is `hull_footprint(owner.length_m, owner.beam_m, pose)`.
 
@@ -64,37 +59,45 @@ class FrameSampler:
         if self._core is not None:
             self._slot = self._core.slot(0, list(self._core.vessel_names).index(ego))
             self._vessel_slots = [self._core.slot(0, v) for v in range(len(self._core.vessel_names))]
-        self._ids_of: tuple[Any, Any, dict[str, int]] | None = None
+        self._ids_of: tuple[Any, Any, dict[str, tuple[int, bytes]]] | None = None
 
-    def _ids(self) -> dict[str, int]:
-        """`core.dynamic_ids(0)`, kept while world 0's static part and traffic plan are the same objects."""
+    def _ids(self) -> dict[str, tuple[int, bytes]]:
+        """Name -> (instance id, its 8 bytes) of `core.dynamic_ids(0)`.
+
+        Kept while world 0's static part and traffic plan are the same objects.
+        """
         core: Any = self._core
         world, traffic = core.worlds[0], core.traffic[0]
         kept = self._ids_of
         if kept is None or kept[0] is not world or kept[1] is not traffic:
-            kept = self._ids_of = (world, traffic, core.dynamic_ids(0))
+            ids = {k: (v, v.to_bytes(8, "little", signed=True)) for k, v in core.dynamic_ids(0).items()}
+            kept = self._ids_of = (world, traffic, ids)
         return kept[2]
 
-    def _poses(self) -> list[tuple[str, Any, np.ndarray, int]]:
-        """(name, owner, pose (3,) x_n, y_n, psi, instance id) of the vessels then the traffic, now."""
+    def _poses(self) -> list[tuple[str, Any, np.ndarray, int, bytes]]:
+        """(name, owner, pose (3,) x_n, y_n, psi, instance id, key) of the vessels then the traffic, now.
+
+        The key (the pose's bytes and the id's) is what a kept object is recognised by.
+        """
         core: Any = self._core
         t = core.time_s(0)
         ids = self._ids()
         x = core.x
-        out = [(name, core.vessel(s), x[s, 0:3].copy(), ids[name])
-               for name, s in zip(core.vessel_names, self._vessel_slots, strict=True)]  # fmt: skip
-        out += [(o.name, o, _traffic_pose(core, o, t), ids[o.name]) for o in core.traffic[0]]
+        out = []
+        for name, s in zip(core.vessel_names, self._vessel_slots, strict=True):
+            pose = x[s, 0:3].copy()
+            ident, tag = ids[name]
+            out.append((name, core.vessel(s), pose, ident, pose.tobytes() + tag))
+        for o in core.traffic[0]:
+            pose = _traffic_pose(core, o, t)
+            ident, tag = ids[o.name]
+            out.append((o.name, o, pose, ident, pose.tobytes() + tag))
         return out
 
-    def _kept_object(self, name: str, owner: Any, pose: np.ndarray, ident: int) -> SceneObject | None:
-        """The SceneObject kept for `name` if its owner, pose and id are the same, else None."""
-        kept = self._kept.get(name)
-        if kept is not None and kept[0] is owner and kept[1] == _key(pose, ident):
-            return kept[2]
-        return None
-
-    def _keep(self, name: str, owner: Any, pose: np.ndarray, ident: int, footprint: np.ndarray | None) -> SceneObject:
-        """A new SceneObject of a vessel (`VesselSlot`) or traffic object at `pose`, kept for `name`.
+    def _keep(
+        self, name: str, owner: Any, pose: np.ndarray, ident: int, key: bytes, footprint: np.ndarray | None
+    ) -> SceneObject:
+        """A new SceneObject of a vessel (`VesselSlot`) or traffic object at `pose`, kept for `name` under `key`.
 
         `footprint`: its outline at `pose` if already worked out, else None (the owner's own).
         """
@@ -104,20 +107,29 @@ class FrameSampler:
         else:
             fp = owner.hull(pose) if footprint is None else footprint
             obj = SceneObject(ident, name, SemanticClass.VESSEL, fp, -owner.air_draft_m, owner.draft_m, static=False)
-        self._kept[name] = (owner, _key(pose, ident), obj)
+        self._kept[name] = (owner, key, obj)
         return obj
 
     def hulls(self) -> tuple[SceneObject, ...]:
         """`sim.dynamic_objects()`: vessels then traffic at their poses now.
 
-        Objects whose pose or id changed are made again; the outlines of those that are plain
-        hulls (`scene.hull_footprint` of their length and beam) in one pass (`hull_footprints`).
+        An object is kept while its owner, pose and id are the same; the others are made again,
+        the outlines of those that are plain hulls (`scene.hull_footprint` of their length and
+        beam) in one pass (`hull_footprints`).
         """
         if self._core is None:
             return tuple(self.sim.dynamic_objects())
         poses = self._poses()
-        out = [self._kept_object(*p) for p in poses]
-        new = [k for k, o in enumerate(out) if o is None]
+        got = self._kept.get
+        out: list[SceneObject | None] = []
+        new: list[int] = []
+        for k, (name, owner, _pose, _ident, key) in enumerate(poses):
+            kept = got(name)
+            if kept is not None and kept[0] is owner and kept[1] == key:
+                out.append(kept[2])
+            else:
+                out.append(None)
+                new.append(k)
         if new:
             ships = [k for k in new if _plain_hull(poses[k][1])]
             outlines: dict[int, np.ndarray] = {}
