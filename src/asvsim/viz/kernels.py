@@ -162,24 +162,22 @@ def hull_boxes(hulls: Sequence[SceneObject]) -> HullBoxes:
 def _pack_points(pts: np.ndarray, sem: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
     """The finite rows of (M, 3) points as 16-byte records: x, y, z float32, class uint8, 3 zero bytes.
 
-    Returned as (K, 4) uint32 words (little-endian host: the record's bytes).
+    Returned as (K, 4) uint32 words (little-endian host: the record's bytes), a view of the first
+    K rows of an (M, 4) array filled in one pass (every word of those rows written).
     """
     m = pts.shape[0]
-    k = 0
-    for i in range(m):
-        if np.isfinite(pts[i, 0] + pts[i, 1] + pts[i, 2]):
-            k += 1
-    words = np.zeros((k, 4), np.uint32)
+    words = np.empty((m, 4), np.uint32)
     f = words.reshape(-1).view(np.float32)
     j = 0
     for i in range(m):
-        if np.isfinite(pts[i, 0] + pts[i, 1] + pts[i, 2]):
-            f[4 * j] = pts[i, 0]
-            f[4 * j + 1] = pts[i, 1]
-            f[4 * j + 2] = pts[i, 2]
+        x, y, z = pts[i, 0], pts[i, 1], pts[i, 2]
+        if np.isfinite(x + y + z):
+            f[4 * j] = x
+            f[4 * j + 1] = y
+            f[4 * j + 2] = z
             words[j, 3] = sem[i]
             j += 1
-    return words
+    return words[:j]
 
 
 #: One LiDAR point of the point cloud: x, y, z (float32, world NED), semantic class (uint8), padding.
