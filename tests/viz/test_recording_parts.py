@@ -215,3 +215,51 @@ def test_the_rerun_vessels_fill_mode_is_the_solid_of_the_name():
 
     by_name = rr.components.FillModeBatch(["solid"] * 3).as_arrow_array()
     assert rr.components.FillModeBatch([rr.components.FillMode.Solid] * 3).as_arrow_array() == by_name
+
+
+def test_rrd_half_sizes_and_lidar_class_ids_made_at_send_are_the_captures(tmp_path):
+    from rerun.chunk import RrdReader
+
+    from asvsim.sensors.lidar.config import LidarCfg
+    from asvsim.sensors.lidar.sensor import Lidar
+    from asvsim.viz.recorder import RunRecorder
+    from asvsim.viz.rerun_sink import RerunSink
+
+    sim = Simulator.from_scenario("port", seed=0)
+    ego = sim.vessel_names[0]
+    sim.attach_sensor(ego, Lidar(LidarCfg()))
+    sim.set_controls(ego, 0.9, 0.6)
+    caps = []
+
+    class Keep:
+        def write(self, c):
+            caps.append(c)
+
+        def close(self):
+            pass
+
+    path = tmp_path / "run.rrd"
+    rec = RunRecorder(sim, [RerunSink(sim.scene, save_path=path, batch=4), Keep()], rate_hz=10.0)
+    for _ in range(10):
+        rec.capture()
+        sim.step(rec.steps_to_next_frame())
+    rec.close()
+
+    def rows(entity: str, component: str) -> list:
+        out = []
+        for chunk in RrdReader(str(path)).store().stream():
+            rb = chunk.to_record_batch()
+            if chunk.entity_path == entity and component in rb.schema.names and "sim_time" in rb.schema.names:
+                out += rb.column(component).to_pylist()
+        return out
+
+    half = rows("/world/vessels", "Boxes3D:half_sizes")
+    assert len(half) == len(caps)
+    for got, cap in zip(half, caps, strict=True):
+        np.testing.assert_array_equal(np.asarray(got, np.float32), (0.5 * cap.boxes.size_m).astype(np.float32))
+    classes = rows(f"/world/{ego}/lidar", "Points3D:class_ids")
+    scans = [c for k, c in enumerate(caps) if c.lidar is not None and (k == 0 or c.lidar is not caps[k - 1].lidar)]
+    assert len(classes) == len(scans) > 0
+    for got, cap in zip(classes, scans, strict=True):
+        want = np.frombuffer(cap.lidar_packed, dtype=kernels.POINT)["s"].astype(np.uint16)
+        np.testing.assert_array_equal(np.asarray(got, np.uint16), want)

@@ -234,7 +234,7 @@ class RerunSink:
             colours, labels = capture.hull_style
             solid = rr.components.FillMode.Solid  # "solid", without the SDK's name matching per row
             self._columns("world/vessels", rr.Boxes3D, {"fill_mode": solid}, _boxes_from_headings).add(
-                t, centers=boxes.centre_n, half_sizes=0.5 * boxes.size_m, psi=boxes.psi_rad, colors=colours,
+                t, centers=boxes.centre_n, sizes=boxes.size_m, psi=boxes.psi_rad, colors=colours,
                 labels=labels,
             )  # fmt: skip
         self._captures += 1
@@ -244,8 +244,8 @@ class RerunSink:
             self._log(f"world/{ego}/trail", rr.LineStrips3D(trail, colors=[palette.TRAIL]))
         if self._is_new("lidar", capture.lidar):
             rec = np.frombuffer(capture.lidar_packed or b"", dtype=POINT)  # the finite returns, float32
-            self._columns(f"world/{ego}/lidar", rr.Points3D, {"radii": LIDAR_RADIUS_M}).add(
-                t, positions=rec["p"], class_ids=rec["s"].astype(np.uint16)
+            self._columns(f"world/{ego}/lidar", rr.Points3D, {"radii": LIDAR_RADIUS_M}, _class_ids_u16).add(
+                t, positions=rec["p"], class_ids=rec["s"]
             )
         radar = capture.radar_picture if self._is_new("radar", capture.radar) else None
         if radar is not None:
@@ -332,7 +332,11 @@ def default_blueprint() -> Any:
 
 
 def _boxes_from_headings(data: dict) -> dict:
-    """The vessel rows' headings (rad, about z down) as quaternions (x, y, z, w), in one pass."""
+    """The vessel rows' sizes as half sizes and headings (rad, about z down) as quaternions (x, y, z, w).
+
+    In one pass over all rows (not per sample).
+    """
+    data["half_sizes"] = 0.5 * data.pop("sizes")
     psi = data.pop("psi")
     data["quaternions"] = np.c_[np.zeros((len(psi), 2)), np.sin(0.5 * psi), np.cos(0.5 * psi)]
     return data
@@ -342,6 +346,12 @@ def _boxes_from_headings(data: dict) -> dict:
 def _command_names(n: int) -> tuple[str, ...]:
     """Series names of `n` thrusters' commands: thrust_0, angle_0, thrust_1, ..."""
     return tuple(f"{q}_{k}" for k in range(n) for q in ("thrust", "angle"))
+
+
+def _class_ids_u16(data: dict) -> dict:
+    """The LiDAR rows' classes (uint8) as the uint16 class ids Rerun takes, in one pass over all rows."""
+    data["class_ids"] = data["class_ids"].astype(np.uint16)
+    return data
 
 
 def _free_port() -> int:
