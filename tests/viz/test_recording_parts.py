@@ -176,10 +176,11 @@ def test_moved_hull_text_is_hull_text_for_ships_buoys_holes_and_odd_numbers():
         for h in sim.dynamic_objects() + odd:
             assert moved_hull_text(h) == hull_text(h), h.name
         sim.step(40)
-    rows = [[1.5, -2.25], [1e-9, 123456.789012345]]
-    assert points_text(rows) == json.dumps(rows)
-    assert points_text([]) is None and points_text([[1.0, float("nan")]]) is None
-    assert points_text([[1.0, 2.0, 3.0]]) is None
+    rows = [[1.5, -2.25], [1e-9, 123456.789012345], [-0.0, 1e22]]
+    assert points_text(np.array(rows)) == json.dumps(rows)
+    assert points_text(np.zeros((0, 2))) is None and points_text(np.array([[1.0, np.nan]])) is None
+    assert points_text(np.array([[1.0, np.inf]])) is None and points_text(np.ones((2, 3))) is None
+    assert points_text(np.array([[1, 2]])) is None  # not float64
 
 
 def test_the_recorders_trail_is_the_last_positions_and_frames_keep_theirs(monkeypatch):

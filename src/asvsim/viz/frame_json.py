@@ -47,22 +47,28 @@ def hull_text_parts(
     return head[:-1] + ', "footprint_n": ', ", " + tail[1:]
 
 
-def points_text(points: list[list[float]]) -> str | None:
-    """`json.dumps(points)` of (P >= 1, 2) finite Python floats; None for anything else (not finite, empty, ...)."""
-    if not points or any(len(p) != 2 for p in points):
+@lru_cache(maxsize=64)
+def _pairs_format(n: int) -> str:
+    """A %-format of n (x, y) pairs as `json` writes a list of them: [[x, y], [x, y], ...]."""
+    return "[[" + "], [".join(["%r, %r"] * n) + "]]"
+
+
+def points_text(points: np.ndarray) -> str | None:
+    """`json.dumps(points.tolist())` of (P >= 1, 2) finite float64 points; None for any other array.
+
+    The numbers are Python floats (`tolist`), so %r writes them as `json` does (`float.__repr__`).
+    """
+    a = np.asarray(points)
+    if a.dtype != np.float64 or a.ndim != 2 or a.shape[1] != 2 or len(a) == 0:
         return None
-    r = float.__repr__
-    try:
-        out = "[[" + "], [".join([r(x) + ", " + r(y) for x, y in points]) + "]]"
-    except TypeError:  # not floats
-        return None
+    out = _pairs_format(len(a)) % tuple(a.ravel().tolist())
     return None if "n" in out else out  # "nan", "inf": json writes NaN, Infinity
 
 
 def moved_hull_text(o: SceneObject) -> str:
     """`hull_text(o)`, made from `hull_text_parts` and `points_text` where they apply."""
     if len(o.holes_n) == 0:
-        fp = points_text(np.asarray(o.footprint_n, float).tolist())
+        fp = points_text(np.asarray(o.footprint_n, float))
         if fp is not None:
             head, tail = hull_text_parts(int(o.instance_id), o.name, int(o.semantic), float(o.z_top),
                                          float(o.z_bottom), bool(o.static))  # fmt: skip
