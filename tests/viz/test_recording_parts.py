@@ -264,3 +264,59 @@ def test_rrd_half_sizes_and_lidar_class_ids_made_at_send_are_the_captures(tmp_pa
     for got, cap in zip(classes, scans, strict=True):
         want = np.frombuffer(cap.lidar_packed, dtype=kernels.POINT)["s"].astype(np.uint16)
         np.testing.assert_array_equal(np.asarray(got, np.uint16), want)
+
+
+class _ListSink:
+    def __init__(self, fail_at: int | None = None, gate=None) -> None:
+        self.got: list = []
+        self.closed = False
+        self.fail_at, self.gate = fail_at, gate
+
+    def write(self, cap) -> None:
+        if self.gate is not None:
+            self.gate.wait(5.0)
+        if len(self.got) == self.fail_at:
+            raise RuntimeError("sink failed")
+        self.got.append(cap)
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_the_writer_hands_every_capture_over_in_order_and_raises_a_sinks_error():
+    from asvsim.viz.recorder import _Writer
+
+    sinks = [_ListSink(), _ListSink()]
+    w = _Writer(sinks, depth=3, batch=2)
+    for k in range(7):  # the last group (one capture) goes over at close
+        w.put(k)
+    w.close()
+    assert all(s.got == list(range(7)) and s.closed for s in sinks)
+    bad = _ListSink(fail_at=2)
+    w = _Writer([bad], depth=8, batch=4)
+    for k in range(5):
+        w.put(k)
+    with pytest.raises(RuntimeError, match="sink failed"):
+        w.close()
+    assert bad.got == [0, 1] and bad.closed
+
+
+def test_the_writers_put_waits_while_depth_captures_are_not_written():
+    import threading
+
+    from asvsim.viz.recorder import _Writer
+
+    gate = threading.Event()
+    sink = _ListSink(gate=gate)
+    w = _Writer([sink], depth=2, batch=1)
+    w.put(0)  # being written (held by the gate)
+    w.put(1)
+    third = threading.Thread(target=w.put, args=(2,))
+    third.start()
+    third.join(0.2)
+    assert third.is_alive()  # two captures in flight: the third waits
+    gate.set()
+    third.join(5.0)
+    assert not third.is_alive()
+    w.close()
+    assert sink.got == [0, 1, 2]

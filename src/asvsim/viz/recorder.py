@@ -31,6 +31,7 @@ import math
 import os
 import queue
 import threading
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -235,41 +236,67 @@ def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
 class _Writer:
     """Hands captures to the sinks on one background thread, in order.
 
-    The queue is bounded: a slow sink makes `put` wait instead of holding captures without end. A
-    sink's exception is raised again in the recording thread by the next `put` or by `close`.
+    Captures go over in groups of `batch` (the last group at `close`): waking the writer thread
+    costs the recording thread tens of microseconds, so it is woken once per group, not per
+    sample. At most `depth` captures wait or are being written: a slow sink makes `put` wait
+    (polling every `WAIT_S`) instead of holding captures without end. The counts of captures
+    handed over and written are plain integers, each written by one thread only. A sink's
+    exception is raised again in the recording thread by a later `put` or by `close`.
     """
 
-    def __init__(self, sinks: Sequence[Sink], depth: int = 8) -> None:
+    #: Poll period of a `put` waiting for the writer, s.
+    WAIT_S = 0.0005
+
+    def __init__(self, sinks: Sequence[Sink], depth: int = 8, batch: int = 4) -> None:
         self.sinks = list(sinks)
-        self._queue: queue.Queue[Capture | None] = queue.Queue(maxsize=depth)
+        self.depth = max(1, int(depth))
+        self.batch = max(1, min(int(batch), self.depth))
+        self._queue: queue.SimpleQueue[list[Capture] | None] = queue.SimpleQueue()
+        self._group: list[Capture] = []
+        self._sent = 0  # written by the recording thread only
+        self._done = 0  # written by the writer thread only
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="asvsim-recorder", daemon=True)
         self._thread.start()
 
     def _run(self) -> None:
         while True:
-            cap = self._queue.get()
-            if cap is None:
+            group = self._queue.get()
+            if group is None:
                 return
-            if self._error is not None:
-                continue  # drain after a failure
-            try:
-                for sink in self.sinks:
-                    sink.write(cap)
-            except BaseException as exc:  # noqa: BLE001 - re-raised in the recording thread
-                self._error = exc
+            for cap in group:
+                self._write(cap)
+                self._done += 1
+
+    def _write(self, cap: Capture) -> None:
+        if self._error is not None:
+            return  # drain after a failure
+        try:
+            for sink in self.sinks:
+                sink.write(cap)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the recording thread
+            self._error = exc
 
     def _raise(self) -> None:
         if self._error is not None:
             raise self._error
 
     def put(self, cap: Capture) -> None:
-        """Queue one capture (waits while the queue is full)."""
+        """Queue one capture (waits while `depth` are queued or being written)."""
         self._raise()
-        self._queue.put(cap)
+        while self._sent - self._done >= self.depth and self._thread.is_alive():
+            time.sleep(self.WAIT_S)
+        self._sent += 1
+        self._group.append(cap)
+        if len(self._group) >= self.batch:
+            self._queue.put(self._group)
+            self._group = []
 
     def close(self) -> None:
         """Write what is queued, stop the thread, close the sinks."""
+        if self._group:
+            self._queue.put(self._group)
+            self._group = []
         self._queue.put(None)
         self._thread.join()
         for sink in self.sinks:
@@ -281,7 +308,8 @@ class RunRecorder:
     """Samples `sim` every 1 / rate_hz simulated seconds into `sinks`.
 
     The sinks write on a background thread (`background`, default), so that encoding overlaps the
-    simulation; they see the captures in order and produce the same bytes either way.
+    simulation; they see the captures in order (handed over in groups of four samples) and
+    produce the same bytes either way.
 
     Args:
         sim: the simulator (read only).
