@@ -129,3 +129,194 @@ def test_frame_text_is_codecs_frame_json_text_for_moving_and_kept_hulls():
         assert got == frame_json_text(f)
         assert json.loads(got) == frame_to_json(f)
         sim.step(30)
+
+
+def test_hull_footprints_are_hull_footprint_of_each_size_and_pose_bit_for_bit():
+    from asvsim.world.scene import hull_footprint, hull_footprints
+
+    rng = np.random.default_rng(7)
+    sizes = [(float(a), float(b)) for a, b in rng.uniform(0.5, 80.0, (40, 2))] + [(3, 1)]
+    eta = np.c_[rng.uniform(-3e3, 3e3, (41, 2)), rng.uniform(-20.0, 20.0, 41)]
+    for shape in ("hull", "box"):
+        got = hull_footprints(sizes, eta, shape)
+        want = np.stack([hull_footprint(lb[0], lb[1], e, shape) for lb, e in zip(sizes, eta, strict=True)])
+        np.testing.assert_array_equal(got, want)
+    with pytest.raises(ValueError, match="length and beam"):
+        hull_footprints([(1.0, 0.0)], eta[:1])
+
+
+def test_the_sampler_poses_are_the_cores_traffic_poses_and_ids():
+    from asvsim.viz.sampling import _traffic_pose
+
+    sim = Simulator.from_scenario("port", seed=0)
+    core, sampler = sim.core, FrameSampler(sim, sim.vessel_names[0])
+    for _ in range(3):
+        t = core.time_s(0)
+        for o in core.traffic[0]:
+            np.testing.assert_array_equal(_traffic_pose(core, o, t), core.traffic_pose(0, o, t))
+        assert {k: v[0] for k, v in sampler._ids().items()} == core.dynamic_ids(0)
+        sim.step(50)
+
+
+def test_moved_hull_text_is_hull_text_for_ships_buoys_holes_and_odd_numbers():
+    import json
+
+    from asvsim.viz.frame_json import hull_text, moved_hull_text, points_text
+    from asvsim.world.scene import SceneObject, SemanticClass
+
+    sim = Simulator.from_scenario("port", seed=0)
+    sim.set_controls(sim.vessel_names[0], 0.9, 0.6)
+    ring = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0]])
+    odd = (SceneObject(7, 'q"uay', SemanticClass.PIER, ring * 1e-7, -2.5, 1e300, static=True),
+           SceneObject(8, "nan", SemanticClass.BUOY, np.array([[np.nan, 1.0], [np.inf, -np.inf], [1.0, 2.0]]), 0, 1),
+           SceneObject(9, "holed", SemanticClass.PIER, ring, 0.0, 1.0, holes_n=(ring[::-1] * 0.5,)),
+           SceneObject(10, "ints", SemanticClass.BUOY, np.array([[1, 2], [3, 4], [5, 6]]), -1, 2),
+           SceneObject(11, "none", SemanticClass.BUOY, np.zeros((0, 2)), -1.0, 2.0))  # fmt: skip
+    for _ in range(3):
+        for h in sim.dynamic_objects() + odd:
+            assert moved_hull_text(h) == hull_text(h), h.name
+        sim.step(40)
+    rows = [[1.5, -2.25], [1e-9, 123456.789012345], [-0.0, 1e22]]
+    assert points_text(np.array(rows)) == json.dumps(rows)
+    assert points_text(np.zeros((0, 2))) is None and points_text(np.array([[1.0, np.nan]])) is None
+    assert points_text(np.array([[1.0, np.inf]])) is None and points_text(np.ones((2, 3))) is None
+    assert points_text(np.array([[1, 2]])) is None  # not float64
+
+
+def test_the_recorders_trail_is_the_last_positions_and_frames_keep_theirs(monkeypatch):
+    from asvsim.viz import recorder
+
+    monkeypatch.setattr(recorder, "TRAIL_FRAMES", 3)
+    sim = Simulator.from_scenario("port", seed=0)
+    ego = sim.vessel_names[0]
+    sim.set_controls(ego, 0.9, 0.6)
+    caps = []
+
+    class Keep:
+        def write(self, c):
+            caps.append(c)
+
+        def close(self):
+            pass
+
+    rec = recorder.RunRecorder(sim, [Keep()], rate_hz=10.0, background=False)
+    seen = []
+    for _ in range(17):  # the buffer (2 x 3 rows) is replaced several times
+        seen.append(sim.vessel_state(ego).eta_n[:2].copy())
+        rec.capture()
+        sim.step(rec.steps_to_next_frame())
+    assert len(caps) == 17
+    for k, cap in enumerate(caps):
+        np.testing.assert_array_equal(cap.frame.trail_n, np.array(seen[max(0, k - 2) : k + 1]))
+        assert not cap.frame.trail_n.flags.writeable
+
+
+def test_the_rerun_vessels_fill_mode_is_the_solid_of_the_name():
+    import rerun as rr
+
+    by_name = rr.components.FillModeBatch(["solid"] * 3).as_arrow_array()
+    assert rr.components.FillModeBatch([rr.components.FillMode.Solid] * 3).as_arrow_array() == by_name
+
+
+def test_rrd_half_sizes_and_lidar_class_ids_made_at_send_are_the_captures(tmp_path):
+    from rerun.chunk import RrdReader
+
+    from asvsim.sensors.lidar.config import LidarCfg
+    from asvsim.sensors.lidar.sensor import Lidar
+    from asvsim.viz.recorder import RunRecorder
+    from asvsim.viz.rerun_sink import RerunSink
+
+    sim = Simulator.from_scenario("port", seed=0)
+    ego = sim.vessel_names[0]
+    sim.attach_sensor(ego, Lidar(LidarCfg()))
+    sim.set_controls(ego, 0.9, 0.6)
+    caps = []
+
+    class Keep:
+        def write(self, c):
+            caps.append(c)
+
+        def close(self):
+            pass
+
+    path = tmp_path / "run.rrd"
+    rec = RunRecorder(sim, [RerunSink(sim.scene, save_path=path, batch=4), Keep()], rate_hz=10.0)
+    for _ in range(10):
+        rec.capture()
+        sim.step(rec.steps_to_next_frame())
+    rec.close()
+
+    def rows(entity: str, component: str) -> list:
+        out = []
+        for chunk in RrdReader(str(path)).store().stream():
+            rb = chunk.to_record_batch()
+            if chunk.entity_path == entity and component in rb.schema.names and "sim_time" in rb.schema.names:
+                out += rb.column(component).to_pylist()
+        return out
+
+    half = rows("/world/vessels", "Boxes3D:half_sizes")
+    assert len(half) == len(caps)
+    for got, cap in zip(half, caps, strict=True):
+        np.testing.assert_array_equal(np.asarray(got, np.float32), (0.5 * cap.boxes.size_m).astype(np.float32))
+    classes = rows(f"/world/{ego}/lidar", "Points3D:class_ids")
+    scans = [c for k, c in enumerate(caps) if c.lidar is not None and (k == 0 or c.lidar is not caps[k - 1].lidar)]
+    assert len(classes) == len(scans) > 0
+    for got, cap in zip(classes, scans, strict=True):
+        want = np.frombuffer(cap.lidar_packed, dtype=kernels.POINT)["s"].astype(np.uint16)
+        np.testing.assert_array_equal(np.asarray(got, np.uint16), want)
+
+
+class _ListSink:
+    def __init__(self, fail_at: int | None = None, gate=None) -> None:
+        self.got: list = []
+        self.closed = False
+        self.fail_at, self.gate = fail_at, gate
+
+    def write(self, cap) -> None:
+        if self.gate is not None:
+            self.gate.wait(5.0)
+        if len(self.got) == self.fail_at:
+            raise RuntimeError("sink failed")
+        self.got.append(cap)
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_the_writer_hands_every_capture_over_in_order_and_raises_a_sinks_error():
+    from asvsim.viz.recorder import _Writer
+
+    sinks = [_ListSink(), _ListSink()]
+    w = _Writer(sinks, depth=3, batch=2)
+    for k in range(7):  # the last group (one capture) goes over at close
+        w.put(k)
+    w.close()
+    assert all(s.got == list(range(7)) and s.closed for s in sinks)
+    bad = _ListSink(fail_at=2)
+    w = _Writer([bad], depth=8, batch=4)
+    for k in range(5):
+        w.put(k)
+    with pytest.raises(RuntimeError, match="sink failed"):
+        w.close()
+    assert bad.got == [0, 1] and bad.closed
+
+
+def test_the_writers_put_waits_while_depth_captures_are_not_written():
+    import threading
+
+    from asvsim.viz.recorder import _Writer
+
+    gate = threading.Event()
+    sink = _ListSink(gate=gate)
+    w = _Writer([sink], depth=2, batch=1)
+    w.put(0)  # being written (held by the gate)
+    w.put(1)
+    third = threading.Thread(target=w.put, args=(2,))
+    third.start()
+    third.join(0.2)
+    assert third.is_alive()  # two captures in flight: the third waits
+    gate.set()
+    third.join(5.0)
+    assert not third.is_alive()
+    w.close()
+    assert sink.got == [0, 1, 2]

@@ -16,7 +16,7 @@ from __future__ import annotations
 import struct
 import sys
 from collections.abc import Sequence
-from functools import cache
+from functools import cache, lru_cache
 from typing import Any
 
 import numpy as np
@@ -47,8 +47,9 @@ def varint(n: int) -> bytes:
     return bytes(out)
 
 
+@cache
 def key(field: int, wire: int) -> bytes:
-    """The key of field number `field` with wire type `wire`."""
+    """The key of field number `field` with wire type `wire` (kept: the schemas have few)."""
     return varint((field << 3) | wire)
 
 
@@ -57,8 +58,9 @@ def ld(field: int, payload: bytes) -> bytes:
     return key(field, _LEN) + varint(len(payload)) + payload
 
 
+@lru_cache(maxsize=256)
 def text(field: int, value: str) -> bytes:
-    """A string field (UTF-8)."""
+    """A string field (UTF-8); the last ones kept (frame ids, formats, names repeat every sample)."""
     return ld(field, value.encode("utf-8"))
 
 
@@ -72,8 +74,12 @@ def fixed32(field: int, value: int) -> bytes:
     return key(field, _FIXED32) + struct.pack("<I", int(value))
 
 
+@lru_cache(maxsize=16)
 def timestamp(field: int, ns: int) -> bytes:
-    """A google.protobuf.Timestamp field of `ns` nanoseconds (>= 0)."""
+    """A google.protobuf.Timestamp field of `ns` nanoseconds (>= 0).
+
+    The last ones are kept: the messages of one sample share their timestamp.
+    """
     sec, nsec = divmod(int(ns), 1_000_000_000)
     return ld(field, b"\x08" + varint(sec) + b"\x10" + varint(nsec))
 
@@ -247,7 +253,7 @@ def point_cloud_head(frame_id: str, fields: Sequence[tuple[str, int, int]], stri
 
 def point_cloud(ns: int, head: bytes, data: bytes) -> bytes:
     """foxglove.PointCloud: timestamp, the constant `head` (`point_cloud_head`) and the point bytes."""
-    return b"".join((timestamp(1, ns), head, ld(6, data)))
+    return b"".join((timestamp(1, ns), head, key(6, _LEN), varint(len(data)), data))  # `data` copied once
 
 
 def compressed_image(ns: int, frame_id: str, data: bytes, fmt: str) -> bytes:

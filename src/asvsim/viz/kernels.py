@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Sequence
+from itertools import accumulate
 
 import numpy as np
 from numba import njit
@@ -31,27 +32,30 @@ def _radar_half_rgb(a: np.ndarray, echo: np.ndarray) -> np.ndarray:  # pragma: n
 
     float32 throughout, in `panels._half`'s order: each row's pair averaged (halves added), then
     the two rows' results averaged; a pixel > 0 is coloured min(v, 1) * echo (truncated), NaN and
-    pixels <= 0 are black.
+    pixels <= 0 are black. Without branches (each row's levels clipped to [0, 1] first, 0 giving
+    black), so that the loops vectorise.
     """
     h, w = a.shape[0] // 2, a.shape[1] // 2
-    out = np.zeros((h, w, 3), np.uint8)
+    out = np.empty((h, w, 3), np.uint8)
     half = np.float32(0.5)
     one = np.float32(1.0)
+    zero = np.float32(0.0)
     e0, e1, e2 = echo[0], echo[1], echo[2]
+    level = np.empty(w, np.float32)
     for i in range(h):
-        r0 = 2 * i
-        r1 = r0 + 1
+        r0, r1 = a[2 * i], a[2 * i + 1]
         for j in range(w):
-            c0 = 2 * j
-            top = a[r0, c0] * half + a[r0, c0 + 1] * half
-            bottom = a[r1, c0] * half + a[r1, c0 + 1] * half
+            top = r0[2 * j] * half + r0[2 * j + 1] * half
+            bottom = r1[2 * j] * half + r1[2 * j + 1] * half
             v = top * half + bottom * half
-            if v > np.float32(0.0):
-                if v > one:
-                    v = one
-                out[i, j, 0] = np.uint8(v * e0)
-                out[i, j, 1] = np.uint8(v * e1)
-                out[i, j, 2] = np.uint8(v * e2)
+            v = v if v > zero else zero  # NaN too
+            level[j] = v if v < one else one
+        row = out[i]
+        for j in range(w):
+            v = level[j]
+            row[j, 0] = np.uint8(v * e0)
+            row[j, 1] = np.uint8(v * e1)
+            row[j, 2] = np.uint8(v * e2)
     return out
 
 
@@ -148,8 +152,7 @@ def hull_boxes(hulls: Sequence[SceneObject]) -> HullBoxes:
     if n == 0:
         return HullBoxes(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
     fps = [h.footprint_n for h in hulls]
-    start = np.zeros(n + 1, np.int64)
-    np.cumsum([len(f) for f in fps], out=start[1:])
+    start = np.array([0, *accumulate(len(f) for f in fps)], np.int64)  # Python sums: no NumPy call per step
     z = np.array([(h.z_top, h.z_bottom) for h in hulls], float)
     centre, size, psi = _boxes(np.concatenate(fps).astype(float, copy=False).reshape(-1, 2), start, z)
     return HullBoxes(centre, size, psi)
@@ -159,24 +162,22 @@ def hull_boxes(hulls: Sequence[SceneObject]) -> HullBoxes:
 def _pack_points(pts: np.ndarray, sem: np.ndarray) -> np.ndarray:  # pragma: no cover - compiled
     """The finite rows of (M, 3) points as 16-byte records: x, y, z float32, class uint8, 3 zero bytes.
 
-    Returned as (K, 4) uint32 words (little-endian host: the record's bytes).
+    Returned as (K, 4) uint32 words (little-endian host: the record's bytes), a view of the first
+    K rows of an (M, 4) array filled in one pass (every word of those rows written).
     """
     m = pts.shape[0]
-    k = 0
-    for i in range(m):
-        if np.isfinite(pts[i, 0] + pts[i, 1] + pts[i, 2]):
-            k += 1
-    words = np.zeros((k, 4), np.uint32)
+    words = np.empty((m, 4), np.uint32)
     f = words.reshape(-1).view(np.float32)
     j = 0
     for i in range(m):
-        if np.isfinite(pts[i, 0] + pts[i, 1] + pts[i, 2]):
-            f[4 * j] = pts[i, 0]
-            f[4 * j + 1] = pts[i, 1]
-            f[4 * j + 2] = pts[i, 2]
+        x, y, z = pts[i, 0], pts[i, 1], pts[i, 2]
+        if np.isfinite(x + y + z):
+            f[4 * j] = x
+            f[4 * j + 1] = y
+            f[4 * j + 2] = z
             words[j, 3] = sem[i]
             j += 1
-    return words
+    return words[:j]
 
 
 #: One LiDAR point of the point cloud: x, y, z (float32, world NED), semantic class (uint8), padding.

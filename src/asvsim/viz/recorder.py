@@ -31,6 +31,7 @@ import math
 import os
 import queue
 import threading
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from functools import cached_property
@@ -188,16 +189,30 @@ def _is_image(capture: Any) -> bool:
     return any(getattr(capture, k, None) is not None for k in ("rgb", "depth_planar", "ids"))
 
 
+_DATA_TYPES: list[Any] = []
+
+
+def _data_types() -> list[Any]:
+    """The sensor data classes `sensor_data` sorts by: LidarData, RadarData, ImuData, CameraCaptures.
+
+    Imported at the first call (not with this module) and kept.
+    """
+    if not _DATA_TYPES:
+        from asvsim.sensors.camera.data import CameraCaptures
+        from asvsim.sensors.imu.data import ImuData
+        from asvsim.sensors.lidar.data import LidarData
+        from asvsim.sensors.radar.data import RadarData
+
+        _DATA_TYPES[:] = [LidarData, RadarData, ImuData, CameraCaptures]
+    return _DATA_TYPES
+
+
 def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
     """The latest data of the ego's attached sensors by kind: lidar, radar, cameras, gnss, imu.
 
     cameras: name -> `CameraData` of every camera capture with an RGB, depth or segmentation image.
     """
-    from asvsim.sensors.camera.data import CameraCaptures
-    from asvsim.sensors.imu.data import ImuData
-    from asvsim.sensors.lidar.data import LidarData
-    from asvsim.sensors.radar.data import RadarData
-
+    LidarData, RadarData, ImuData, CameraCaptures = _data_types()  # noqa: N806 - classes
     out: dict[str, Any] = {"lidar": None, "radar": None, "cameras": {}, "gnss": None, "imu": None}
     for sensor in sim.sensors(ego).values():
         data = _latest(sensor)
@@ -221,41 +236,67 @@ def sensor_data(sim: Any, ego: str) -> dict[str, Any]:
 class _Writer:
     """Hands captures to the sinks on one background thread, in order.
 
-    The queue is bounded: a slow sink makes `put` wait instead of holding captures without end. A
-    sink's exception is raised again in the recording thread by the next `put` or by `close`.
+    Captures go over in groups of `batch` (the last group at `close`): waking the writer thread
+    costs the recording thread tens of microseconds, so it is woken once per group, not per
+    sample. At most `depth` captures wait or are being written: a slow sink makes `put` wait
+    (polling every `WAIT_S`) instead of holding captures without end. The counts of captures
+    handed over and written are plain integers, each written by one thread only. A sink's
+    exception is raised again in the recording thread by a later `put` or by `close`.
     """
 
-    def __init__(self, sinks: Sequence[Sink], depth: int = 8) -> None:
+    #: Poll period of a `put` waiting for the writer, s.
+    WAIT_S = 0.0005
+
+    def __init__(self, sinks: Sequence[Sink], depth: int = 8, batch: int = 4) -> None:
         self.sinks = list(sinks)
-        self._queue: queue.Queue[Capture | None] = queue.Queue(maxsize=depth)
+        self.depth = max(1, int(depth))
+        self.batch = max(1, min(int(batch), self.depth))
+        self._queue: queue.SimpleQueue[list[Capture] | None] = queue.SimpleQueue()
+        self._group: list[Capture] = []
+        self._sent = 0  # written by the recording thread only
+        self._done = 0  # written by the writer thread only
         self._error: BaseException | None = None
         self._thread = threading.Thread(target=self._run, name="asvsim-recorder", daemon=True)
         self._thread.start()
 
     def _run(self) -> None:
         while True:
-            cap = self._queue.get()
-            if cap is None:
+            group = self._queue.get()
+            if group is None:
                 return
-            if self._error is not None:
-                continue  # drain after a failure
-            try:
-                for sink in self.sinks:
-                    sink.write(cap)
-            except BaseException as exc:  # noqa: BLE001 - re-raised in the recording thread
-                self._error = exc
+            for cap in group:
+                self._write(cap)
+                self._done += 1
+
+    def _write(self, cap: Capture) -> None:
+        if self._error is not None:
+            return  # drain after a failure
+        try:
+            for sink in self.sinks:
+                sink.write(cap)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the recording thread
+            self._error = exc
 
     def _raise(self) -> None:
         if self._error is not None:
             raise self._error
 
     def put(self, cap: Capture) -> None:
-        """Queue one capture (waits while the queue is full)."""
+        """Queue one capture (waits while `depth` are queued or being written)."""
         self._raise()
-        self._queue.put(cap)
+        while self._sent - self._done >= self.depth and self._thread.is_alive():
+            time.sleep(self.WAIT_S)
+        self._sent += 1
+        self._group.append(cap)
+        if len(self._group) >= self.batch:
+            self._queue.put(self._group)
+            self._group = []
 
     def close(self) -> None:
         """Write what is queued, stop the thread, close the sinks."""
+        if self._group:
+            self._queue.put(self._group)
+            self._group = []
         self._queue.put(None)
         self._thread.join()
         for sink in self.sinks:
@@ -267,7 +308,8 @@ class RunRecorder:
     """Samples `sim` every 1 / rate_hz simulated seconds into `sinks`.
 
     The sinks write on a background thread (`background`, default), so that encoding overlaps the
-    simulation; they see the captures in order and produce the same bytes either way.
+    simulation; they see the captures in order (handed over in groups of four samples) and
+    produce the same bytes either way.
 
     Args:
         sim: the simulator (read only).
@@ -316,12 +358,21 @@ class RunRecorder:
         self._pending.append(str(text))
 
     def _trail_add(self, x: float, y: float) -> np.ndarray:
+        """Add (x_n, y_n) to the trail; the last `TRAIL_FRAMES` points (T, 2), m, as a read-only view.
+
+        Rows once written are never written again: a full buffer is replaced by a new one (the
+        frames keep their views of the old), so no copy per sample is needed.
+        """
         if self._trail_n == len(self._trail):
-            self._trail[:TRAIL_FRAMES] = self._trail[TRAIL_FRAMES:]
-            self._trail_n = TRAIL_FRAMES
-        self._trail[self._trail_n] = (x, y)
-        self._trail_n += 1
-        return self._trail[max(0, self._trail_n - TRAIL_FRAMES) : self._trail_n].copy()
+            fresh = np.zeros_like(self._trail)
+            fresh[:TRAIL_FRAMES] = self._trail[len(self._trail) - TRAIL_FRAMES :]
+            self._trail, self._trail_n = fresh, TRAIL_FRAMES
+        n = self._trail_n
+        self._trail[n, 0], self._trail[n, 1] = x, y
+        self._trail_n = n + 1
+        view = self._trail[max(0, n + 1 - TRAIL_FRAMES) : n + 1]
+        view.flags.writeable = False
+        return view
 
     def _waypoint_events(self, eta: np.ndarray, values: dict[str, float]) -> list[str]:
         """Events 'waypoint k reached', for each waypoint (in order) now within `waypoint_radius_m`.
