@@ -332,7 +332,10 @@ class EncounterEpisode:
             chi, speed = np.array([course_rad]), np.array([speed_mps])
             thrust, angle, self.memory = autopilot_commands(self.layout, self.gains, x, chi, speed, self.memory,
                                                             self.control_dt)  # fmt: skip
-            self.sim.set_controls(OWN, thrust[0], angle[0])
+            # the autopilot's commands are in range by construction: into the core directly, as the
+            # guided targets' are (`Simulator.set_controls` would check them again every control period)
+            self.sim.core.thrust[0, : self.dyn.n_thrusters] = thrust[0]
+            self.sim.core.angle[0, : self.dyn.n_thrusters] = angle[0]
             self.sim.step(self.steps_per_control)
             self.after_control()
 

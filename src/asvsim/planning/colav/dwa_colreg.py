@@ -67,15 +67,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from asvsim.colreg.classify import Encounter
 from asvsim.colreg.geometry import wrap_pi
 from asvsim.colreg.params import REFERENCE_LENGTH_M, ColregParams
 from asvsim.colreg.track import ShipTrack
 from asvsim.planning.colav.base import ColavCommand, check_fields, target_arrays
-from asvsim.planning.colav.dwa_kernel import candidate_clearances
+from asvsim.planning.colav.dwa_kernel import candidate_clearances, candidate_costs
 from asvsim.planning.colav.prediction import steerage
 from asvsim.planning.colav.roles import RoleMemory, stand_on_may_act
-from asvsim.planning.colav.vo import min_distance
 from asvsim.planning.dwa import DWAConfig, dynamic_window
 
 
@@ -136,6 +134,9 @@ class ColregDWAPlanner:
     def __post_init__(self) -> None:
         self.memory = RoleMemory(self.params)
         self._configs: dict[float, DWAConfig] = {}  # dwa_config per own length (m)
+        c = self.config
+        self._weights = np.array([c.goal_weight, c.speed_weight, c.hold_weight, c.stand_on_weight, c.obstacle_weight,
+                                  c.cpa_weight, c.port_weight, c.apparent_weight, c.ahead_weight])  # fmt: skip
         self.yaw_rate = 0.0
         self.last_course: float | None = None
         self.last_heading: tuple[float, float] | None = None  # (t_s, psi) at the last plan
@@ -191,58 +192,36 @@ class ColregDWAPlanner:
         self.last_heading = (t_s, own.psi)
         t_u = c.speed_time_s * kt
         p_t, v_t, _ = target_arrays(targets)
+        near = [i for i, tgt in enumerate(targets) if self.memory.in_range(own, tgt)]  # the others are ignored
+        p_near = np.ascontiguousarray(p_t[near], float).reshape(-1, 2)
+        v_near = np.ascontiguousarray(v_t[near], float).reshape(-1, 2)
         # the nominal prediction and the same commands turning faster and at once (the ship's real turn may
         # be quicker than planned): end states, and the smallest range to each target over both
         x_end, y_end, psi_end, d_mins = candidate_clearances(
             own.x_n, own.y_n, own.psi, own.sog, speeds, change, float(cfg.dt_s), len(times), radius,
-            c.fast_turn_factor * radius, t_u, v_min, c.steerage_margin, r0, c.yaw_time_s * kt,
-            np.ascontiguousarray(p_t, float).reshape(-1, 2), np.ascontiguousarray(v_t, float).reshape(-1, 2))
-        nv, nw = len(speeds), len(yaw_rates)
-        course = np.broadcast_to(own.psi + change[None, :], (nv, nw))  # the command of each candidate
-        bearing = np.arctan2(goal_n[1] - y_end, goal_n[0] - x_end)
-        cost = c.goal_weight * np.abs(wrap_pi(bearing - psi_end)) / math.pi
-        cost = cost + c.speed_weight * (c.cruise_speed_mps - speeds[:, None]) / c.cruise_speed_mps
-        if self.last_course is not None:  # hysteresis: keep the manoeuvre chosen before
-            cost = cost + c.hold_weight * np.abs(wrap_pi(course - self.last_course)) / math.pi
+            c.fast_turn_factor * radius, t_u, v_min, c.steerage_margin, r0, c.yaw_time_s * kt, p_near, v_near,
+        )  # fmt: skip
+        course = own.psi + change  # the commanded course of each heading change
         roles = self.memory.update(own, targets)
-        v_end = np.stack([speeds[:, None] * np.cos(psi_end), speeds[:, None] * np.sin(psi_end)], axis=-1)
-        v_end = np.broadcast_to(v_end, (nv, nw, 2))
-        turn = wrap_pi(course - own.psi)
-        clearance = np.full(cost.shape, np.inf)  # smallest predicted range over the pair's r_min, per candidate
         # Rule 17(b): the stand-on ship keeps room for its own turn, at the radius it has at its present speed
         slow_radius = c.turn_radius_lengths / max(float(steerage(np.array(own.sog), v_min, c.steerage_margin)), 0.25)
-        for i, tgt in enumerate(targets):
-            if not self.memory.in_range(own, tgt):
-                continue
+        n = len(near)
+        r_min, r_pref, delta_app, horizon, start = (np.empty(n) for _ in range(5))
+        role = np.empty(n, np.int64)
+        locked = np.empty(n, np.bool_)
+        for k, i in enumerate(near):
+            tgt = targets[i]
             pp = self.memory.pair_params(own, tgt)
-            d_min = d_mins[i]
-            clearance = np.minimum(clearance, d_min / pp.r_min_m)
-            role = roles[i]
-            if role.stand_on and not stand_on_may_act(own, tgt, pp, slow_radius):
-                dv = np.abs(speeds[:, None] - own.sog) / c.cruise_speed_mps
-                cost = cost + c.stand_on_weight * (np.abs(wrap_pi(course - self.memory.start_course.get(i, own.cog)))
-                                                   / math.pi + dv)  # fmt: skip
-                continue
-            cost = cost + c.obstacle_weight * pp.r_pref_m / np.maximum(d_min, 1e-6)
-            d_end = np.stack([p_t[i, 0] + v_t[i, 0] * times[-1] - x_end, p_t[i, 1] + v_t[i, 1] * times[-1] - y_end], -1)
-            w_end = v_end - v_t[i]
-            cpa = min_distance(d_end, w_end, np.asarray(c.cpa_horizon_s * math.sqrt(pp.length_m / REFERENCE_LENGTH_M)))
-            cost = cost + c.cpa_weight * np.maximum(0.0, 1.0 - cpa / pp.r_pref_m)
-            alter = wrap_pi(course - self.memory.start_course.get(i, own.cog))
-            if role is Encounter.SAFE:
-                # no encounter (no risk yet): alterations to starboard are preferred
-                cost = cost + 0.1 * c.port_weight * ((turn < -math.radians(2.0)) & (cpa < 2 * pp.r_pref_m))
-            if role.give_way:
-                # a course change too small to be apparent, or a speed reduction without an apparent course change
-                not_apparent = np.abs(alter) < pp.delta_course_app_rad
-                small = (np.abs(alter) > math.radians(2.0)) | (speeds[:, None] < 0.95 * c.cruise_speed_mps)
-                cost = cost + c.apparent_weight * (small & not_apparent & (speeds[:, None] > 0.5 * c.cruise_speed_mps))
-            if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY, Encounter.CROSSING_STAND_ON):
-                # Rules 14, 15 and 17(c): no alteration to port (for a ship on own port side, in 17(c))
-                cost = cost + c.port_weight * (alter < -math.radians(2.0))
-            if role in (Encounter.HEAD_ON, Encounter.CROSSING_GIVE_WAY):
-                passes_starboard = (d_end[..., 0] * w_end[..., 1] - d_end[..., 1] * w_end[..., 0]) < 0.0
-                cost = cost + c.ahead_weight * (passes_starboard & (cpa < 2 * pp.r_pref_m))
+            r_min[k], r_pref[k], delta_app[k] = pp.r_min_m, pp.r_pref_m, pp.delta_course_app_rad
+            horizon[k] = c.cpa_horizon_s * math.sqrt(pp.length_m / REFERENCE_LENGTH_M)
+            start[k] = self.memory.start_course.get(i, own.cog)
+            role[k] = int(roles[i])
+            locked[k] = roles[i].stand_on and not stand_on_may_act(own, tgt, pp, slow_radius)
+        cost, clearance = candidate_costs(
+            speeds, course, x_end, y_end, psi_end, float(goal_n[0]), float(goal_n[1]), own.psi, own.sog,
+            c.cruise_speed_mps, math.nan if self.last_course is None else self.last_course, d_mins,
+            p_near, v_near, float(times[-1]), r_min, r_pref, delta_app, horizon, start, role, locked, self._weights,
+        )  # fmt: skip
         clear = clearance >= 1.0
         if clear.any():
             flat = int(np.argmin(np.where(clear, cost, np.inf)))
@@ -251,7 +230,7 @@ class ColregDWAPlanner:
             flat = int(np.argmin(np.where(clearance >= best - c.fallback_band, cost, np.inf)))
         iv, iw = np.unravel_index(flat, cost.shape)
         self.yaw_rate = float(yaw_rates[iw])
-        self.last_course = float(course[iv, iw])
+        self.last_course = float(course[iw])
         return ColavCommand(self.last_course, float(speeds[iv]))
 
 

@@ -102,9 +102,11 @@ def candidate_clearances(
         for b in range(nw):
             _path(x0, y0, psi0, v_row, changes[b], dt, radius, min_speed_mps, margin, yaw_rate_rad_s, decay_yaw,
                   yaw_time_s > 0.0, xs, ys, ps)  # fmt: skip
+            x_end[a, b], y_end[a, b], psi_end[a, b] = xs[n_steps - 1], ys[n_steps - 1], ps[n_steps - 1]
+            if nt == 0:  # no target: the fast turn is only needed for the ranges
+                continue
             _path(x0, y0, psi0, v_row, changes[b], dt, fast_radius, min_speed_mps, margin, 0.0, decay_yaw,
                   False, xf, yf, pf)  # fmt: skip
-            x_end[a, b], y_end[a, b], psi_end[a, b] = xs[n_steps - 1], ys[n_steps - 1], ps[n_steps - 1]
             for i in range(nt):
                 best = np.inf  # squared ranges; one square root at the end
                 for k in range(n_steps):
@@ -113,3 +115,88 @@ def candidate_clearances(
                     best = min(best, dx * dx + dy * dy, ex * ex + ey * ey)
                 d_min[i, a, b] = math.sqrt(best)
     return x_end, y_end, psi_end, d_min
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _wrap_pi(a: float) -> float:
+    """`colreg.geometry.wrap_pi` of one angle: (-pi, pi], rad."""
+    return math.pi - ((math.pi - a) % (2.0 * math.pi))
+
+
+_TWO_DEG = math.radians(2.0)
+#: `Encounter` codes (asvsim.colreg.classify) the cost terms test.
+_SAFE, _HEAD_ON, _OVERTAKING, _CROSSING_GIVE_WAY, _CROSSING_STAND_ON = 0, 1, 2, 4, 5
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def candidate_costs(
+    speeds: np.ndarray, course: np.ndarray, x_end: np.ndarray, y_end: np.ndarray, psi_end: np.ndarray,
+    goal_x: float, goal_y: float, own_psi: float, own_sog: float, cruise: float, last_course: float,
+    d_min: np.ndarray, target_pos: np.ndarray, target_vel: np.ndarray, t_end: float, r_min: np.ndarray,
+    r_pref: np.ndarray, delta_app: np.ndarray, cpa_horizon: np.ndarray, start_course: np.ndarray,
+    role: np.ndarray, locked: np.ndarray, weights: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """The COLREG DWA's cost and clearance of every candidate (`dwa_colreg` module docstring, term by term).
+
+    Args:
+        speeds: (V,) commanded speeds, m/s. course: (W,) commanded courses, rad.
+        x_end, y_end, psi_end: (V, W) nominal end states (`candidate_clearances`), m and rad.
+        goal_x, goal_y: the waypoint, m. own_psi, own_sog: own heading (rad) and speed (m/s) now.
+        cruise: cruise speed, m/s. last_course: the last commanded course, rad (nan: none yet).
+        d_min: (T, V, W) smallest predicted range to each of the T targets in range, m.
+        target_pos, target_vel: (T, 2) their positions (m) and velocities (m/s). t_end: horizon, s.
+        r_min, r_pref, delta_app, cpa_horizon, start_course: (T,) the pair's minimum and preferred
+            distances (m), readily-apparent course change (rad), CPA horizon (s) and own course when the
+            encounter started (rad).
+        role: (T,) own `Encounter` code towards each. locked: (T,) stand-on and not yet free to act.
+        weights: goal, speed, hold, stand-on, obstacle, CPA, port, apparent, ahead.
+
+    Returns:
+        cost (V, W) and clearance (V, W): the smallest d_min / r_min over the targets (inf without one).
+    """
+    w_goal, w_speed, w_hold, w_stand, w_obst, w_cpa, w_port, w_app, w_ahead = (
+        weights[0], weights[1], weights[2], weights[3], weights[4], weights[5], weights[6], weights[7], weights[8])
+    nv, nw, nt = speeds.shape[0], course.shape[0], d_min.shape[0]
+    cost = np.empty((nv, nw))
+    clearance = np.full((nv, nw), np.inf)
+    for a in range(nv):
+        v = speeds[a]
+        for b in range(nw):
+            bearing = math.atan2(goal_y - y_end[a, b], goal_x - x_end[a, b])
+            c = w_goal * abs(_wrap_pi(bearing - psi_end[a, b])) / math.pi
+            c = c + w_speed * (cruise - v) / cruise
+            if not math.isnan(last_course):  # hysteresis: keep the manoeuvre chosen before
+                c = c + w_hold * abs(_wrap_pi(course[b] - last_course)) / math.pi
+            turn = _wrap_pi(course[b] - own_psi)
+            vx, vy = v * math.cos(psi_end[a, b]), v * math.sin(psi_end[a, b])
+            clear = np.inf
+            for i in range(nt):
+                d = d_min[i, a, b]
+                clear = min(clear, d / r_min[i])
+                alter = _wrap_pi(course[b] - start_course[i])
+                if locked[i]:  # stand-on (Rule 17): keep course and speed
+                    c = c + w_stand * (abs(alter) / math.pi + abs(v - own_sog) / cruise)
+                    continue
+                c = c + w_obst * r_pref[i] / max(d, 1e-6)
+                dx = target_pos[i, 0] + target_vel[i, 0] * t_end - x_end[a, b]
+                dy = target_pos[i, 1] + target_vel[i, 1] * t_end - y_end[a, b]
+                wx, wy = vx - target_vel[i, 0], vy - target_vel[i, 1]
+                w2 = wx * wx + wy * wy  # CPA after the horizon: `vo.min_distance`
+                t = (dx * wx + dy * wy) / max(w2, 1e-12) if w2 > 1e-12 else 0.0
+                t = min(max(t, 0.0), cpa_horizon[i])
+                cpa = math.hypot(dx - wx * t, dy - wy * t)
+                c = c + w_cpa * max(0.0, 1.0 - cpa / r_pref[i])
+                r = role[i]
+                if r == _SAFE and turn < -_TWO_DEG and cpa < 2 * r_pref[i]:
+                    c = c + 0.1 * w_port  # no encounter yet: alterations to starboard are preferred
+                if r == _HEAD_ON or r == _OVERTAKING or r == _CROSSING_GIVE_WAY:  # give-way (Rule 8)
+                    small = abs(alter) > _TWO_DEG or v < 0.95 * cruise
+                    if small and abs(alter) < delta_app[i] and v > 0.5 * cruise:
+                        c = c + w_app
+                if (r == _HEAD_ON or r == _CROSSING_GIVE_WAY or r == _CROSSING_STAND_ON) and alter < -_TWO_DEG:
+                    c = c + w_port  # Rules 14, 15 and 17(c): no alteration to port
+                if (r == _HEAD_ON or r == _CROSSING_GIVE_WAY) and (dx * wy - dy * wx) < 0.0 and cpa < 2 * r_pref[i]:
+                    c = c + w_ahead  # passing ahead / starboard to starboard
+            cost[a, b] = c
+            clearance[a, b] = clear
+    return cost, clearance
