@@ -4,12 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-try:
-    import moderngl
+from asvsim.sensors.camera.render import egl_available
 
-    moderngl.create_standalone_context(backend="egl").release()
-    HAVE_EGL = True
-except Exception:  # pragma: no cover - machines without the EGL/Mesa runtime
-    HAVE_EGL = False
+HAVE_EGL = egl_available()
 
 needs_egl = pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")

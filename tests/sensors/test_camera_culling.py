@@ -12,18 +12,12 @@ import numpy as np
 import pytest
 
 from asvsim.sensors.camera.culling import StaticIndex
-from asvsim.sensors.camera.render import Lighting, Renderer, View
+from asvsim.sensors.camera.render import Lighting, Renderer, View, egl_available
 from asvsim.sensors.camera.sensor import SEG_SKY, SEG_WATER, CameraRig, mesh_ids_albedo
 from asvsim.sensors.frames import rotation_from_euler
 from asvsim.world.scene import SceneObject, SemanticClass, TriangleMesh, extrude
 
-try:
-    import moderngl
-
-    moderngl.create_standalone_context(backend="egl").release()
-    HAVE_EGL = True
-except Exception:  # pragma: no cover - machines without the EGL runtime
-    HAVE_EGL = False
+HAVE_EGL = egl_available()
 
 needs_egl = pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")
 OUTPUTS = ("rgb", "ids", "depth", "normals")

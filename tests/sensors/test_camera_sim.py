@@ -5,16 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from asvsim.sensors.camera.render import egl_available
 from asvsim.sensors.camera.sensor import SEG_OBJECT_OFFSET, CameraSensor
 from asvsim.sim.simulator import Simulator
 
-try:
-    import moderngl
-
-    moderngl.create_standalone_context(backend="egl").release()
-    HAVE_EGL = True
-except Exception:  # pragma: no cover
-    HAVE_EGL = False
+HAVE_EGL = egl_available()
 
 pytestmark = pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")
 

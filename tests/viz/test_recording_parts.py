@@ -11,6 +11,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from sinks import Keep
 
 from asvsim.sim import Simulator
 from asvsim.viz import kernels
@@ -190,16 +191,9 @@ def test_the_recorders_trail_is_the_last_positions_and_frames_keep_theirs(monkey
     sim = Simulator.from_scenario("port", seed=0)
     ego = sim.vessel_names[0]
     sim.set_controls(ego, 0.9, 0.6)
-    caps = []
-
-    class Keep:
-        def write(self, c):
-            caps.append(c)
-
-        def close(self):
-            pass
-
-    rec = recorder.RunRecorder(sim, [Keep()], rate_hz=10.0, background=False)
+    keep = Keep()
+    caps = keep.captures
+    rec = recorder.RunRecorder(sim, [keep], rate_hz=10.0, background=False)
     seen = []
     for _ in range(17):  # the buffer (2 x 3 rows) is replaced several times
         seen.append(sim.vessel_state(ego).eta_n[:2].copy())
@@ -230,17 +224,10 @@ def test_rrd_half_sizes_and_lidar_class_ids_made_at_send_are_the_captures(tmp_pa
     ego = sim.vessel_names[0]
     sim.attach_sensor(ego, Lidar(LidarCfg()))
     sim.set_controls(ego, 0.9, 0.6)
-    caps = []
-
-    class Keep:
-        def write(self, c):
-            caps.append(c)
-
-        def close(self):
-            pass
-
+    keep = Keep()
+    caps = keep.captures
     path = tmp_path / "run.rrd"
-    rec = RunRecorder(sim, [RerunSink(sim.scene, save_path=path, batch=4), Keep()], rate_hz=10.0)
+    rec = RunRecorder(sim, [RerunSink(sim.scene, save_path=path, batch=4), keep], rate_hz=10.0)
     for _ in range(10):
         rec.capture()
         sim.step(rec.steps_to_next_frame())

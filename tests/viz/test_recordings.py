@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
+from sinks import Keep
 
 from asvsim.sensors.lidar.config import LidarCfg
 from asvsim.sensors.lidar.sensor import Lidar
@@ -128,19 +129,6 @@ def test_rrd_reads_back_with_the_expected_entity_paths(tmp_path: Path):
 
 
 # ---- content: what the recordings hold at each sample equals what the simulator had then -------------
-
-
-class Keep:
-    """A sink that keeps the captures (the reference the recordings are compared with)."""
-
-    def __init__(self) -> None:
-        self.captures: list = []
-
-    def write(self, capture) -> None:
-        self.captures.append(capture)
-
-    def close(self) -> None:
-        pass
 
 
 def rrd_rows(path: Path, entity: str, component: str) -> list[tuple[float, object]]:

@@ -33,7 +33,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from asvsim.colreg.geometry import cpa_tcpa, pair_cpa_tcpa, range_m, relative_bearing, wrap_pi
+from asvsim.colreg.geometry import cpa_tcpa, pair_cpa_tcpa, range_m, relative_bearing, wrap_2pi_one, wrap_pi
 from asvsim.colreg.params import ColregParams
 from asvsim.colreg.track import ShipTrack, relative_velocity
 
@@ -128,12 +128,6 @@ def classify_one(
     return Encounter(int(classify(p_own, psi_own, v_own, p_tgt, psi_tgt, v_tgt, params)))
 
 
-def _wrap_2pi(a: float) -> float:
-    """`geometry.wrap_2pi` of one angle (rad)."""
-    a %= _TWO_PI
-    return 0.0 if a >= _TWO_PI else a
-
-
 def classify_tracks(own: ShipTrack, target: ShipTrack, params: ColregParams) -> Encounter:
     """`classify` of one pair of `ShipTrack`s in scalar arithmetic (planners ask for every target each plan).
 
@@ -147,8 +141,8 @@ def classify_tracks(own: ShipTrack, target: ShipTrack, params: ColregParams) -> 
     cpa, tcpa = pair_cpa_tcpa(dx, dy, *relative_velocity(own, target))
     if tcpa <= 0.0 or cpa >= params.r_risk_m:
         return Encounter.SAFE
-    b = _wrap_2pi(_wrap_2pi(math.atan2(dy, dx)) - own.psi)
-    a = _wrap_2pi(_wrap_2pi(math.atan2(-dy, -dx)) - target.psi)
+    b = wrap_2pi_one(wrap_2pi_one(math.atan2(dy, dx)) - own.psi)
+    a = wrap_2pi_one(wrap_2pi_one(math.atan2(-dy, -dx)) - target.psi)
     return sector_of(b, a, params)
 
 

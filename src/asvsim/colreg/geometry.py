@@ -38,6 +38,12 @@ def wrap_2pi(angle: ArrayLike) -> NDArray[np.float64]:
     return np.where(a >= TWO_PI, 0.0, a)
 
 
+def wrap_2pi_one(angle: float) -> float:
+    """`wrap_2pi` of one angle (rad), in scalar arithmetic: [0, 2 pi)."""
+    a = angle % TWO_PI
+    return 0.0 if a >= TWO_PI else a
+
+
 def velocity_ned(sog: ArrayLike, cog: ArrayLike) -> NDArray[np.float64]:
     """Velocity over ground (..., 2) [v_n, v_e] in m/s from speed `sog` (m/s) and course `cog` (rad)."""
     s = finite_array(sog, "sog")

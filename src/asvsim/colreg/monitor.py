@@ -40,16 +40,10 @@ from numpy.typing import ArrayLike
 
 from asvsim.colreg._checks import finite_array, finite_float
 from asvsim.colreg.classify import Encounter, sector_of
-from asvsim.colreg.geometry import pair_cpa_tcpa
+from asvsim.colreg.geometry import pair_cpa_tcpa, wrap_2pi_one
 from asvsim.colreg.params import ColregParams
 from asvsim.colreg.scores import EncounterSummary, channel_offset_m, encounter_scores, safety_score
 from asvsim.colreg.track import ShipTrack, relative_velocity
-
-
-def _wrap_2pi(angle: float) -> float:
-    """A scalar angle wrapped to [0, 2 pi), rad (`geometry.wrap_2pi`)."""
-    a = angle % (2.0 * math.pi)
-    return 0.0 if a >= 2.0 * math.pi else a
 
 
 def _wrap(angle: float) -> float:
@@ -164,9 +158,9 @@ class RuleMonitor:
                 tgt = self._targets[name] = _Target(params=self.params.for_pair(own.length_m, tr.length_m))
             dx, dy = tr.x_n - own.x_n, tr.y_n - own.y_n
             rng = math.hypot(dx, dy)
-            bearing = _wrap_2pi(math.atan2(dy, dx))
-            beta = _wrap_2pi(bearing - own.psi)
-            alpha = _wrap_2pi(bearing + math.pi - tr.psi)
+            bearing = wrap_2pi_one(math.atan2(dy, dx))
+            beta = wrap_2pi_one(bearing - own.psi)
+            alpha = wrap_2pi_one(bearing + math.pi - tr.psi)
             cpa, tcpa = pair_cpa_tcpa(dx, dy, *relative_velocity(own, tr))
             code = sector_of(beta, alpha, self.params)
             live[name] = self._step_target(tgt, t, own, rng, alpha, beta, cpa, tcpa, code)

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from chartcells import harbour_cell_fixture, harbour_world_fixture  # noqa: F401 (pytest fixtures)
 
+from asvsim.sensors.camera.render import egl_available
 from asvsim.sim import Simulator, VesselSpec
 from asvsim.world.scene import SemanticClass
 
@@ -60,13 +61,7 @@ def test_grounding_on_the_shoal(harbour_world):
     assert -255.0 < info.position_n[0] < -248.0
 
 
-try:
-    import moderngl
-
-    moderngl.create_standalone_context(backend="egl").release()
-    HAVE_EGL = True
-except Exception:  # pragma: no cover
-    HAVE_EGL = False
+HAVE_EGL = egl_available()
 
 
 @pytest.mark.skipif(not HAVE_EGL, reason="no EGL/OpenGL 3.3 context on this machine")

@@ -26,6 +26,7 @@ pixels; the FOV is horizontal, as AirSim's FOV_Degrees). Images are returned top
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -223,6 +224,19 @@ CULL_MIN_TRIANGLES = 4096
 
 class RenderUnavailable(RuntimeError):
     """No OpenGL context could be made on this machine (EGL/Mesa runtime missing)."""
+
+
+@functools.cache
+def egl_available() -> bool:
+    """Whether this machine can make a headless EGL OpenGL context (asked once per process)."""
+    try:
+        import moderngl
+
+        kwargs: dict[str, Any] = {"backend": "egl"}  # as `Renderer` passes it (the stubs type it oddly)
+        moderngl.create_standalone_context(**kwargs).release()
+    except Exception:  # noqa: BLE001 - moderngl raises plain Exception subclasses (or is not installed)
+        return False
+    return True
 
 
 @dataclass(frozen=True)
