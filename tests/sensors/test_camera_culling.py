@@ -102,7 +102,7 @@ def test_culled_equals_unculled_bit_for_bit(cull_back_faces):
 
 
 def test_horizontal_caps_facing_away_and_frustum():
-    """Index-level checks: a cap seen from its back side and a chunk behind the camera are left out."""
+    """Index-level checks: caps and walls seen from their back side and a chunk behind the camera are left out."""
     ring = np.c_[10.0 * np.cos(np.linspace(0, 2 * np.pi, 40, endpoint=False)),
                  10.0 * np.sin(np.linspace(0, 2 * np.pi, 40, endpoint=False))]  # fmt: skip
     tower = extrude(ring + [50.0, 0.0], -20.0, 4.0, 0)  # in front of a camera looking north
@@ -118,13 +118,28 @@ def test_horizontal_caps_facing_away_and_frustum():
 
     tri_tower = set(range(len(tower.triangles)))
     top, bottom = set(range(nt)), set(range(nt, 2 * nt))
-    # Between roof (-20) and bottom (4): neither cap faces the camera; nothing of the tower behind.
-    assert drawn(-5.0) == tri_tower - top - bottom
+    # The tower's walls that face a camera on its axis' west side, from the 40-gon itself: wall k
+    # spans the ring angles 2 pi k / 40 .. 2 pi (k + 1) / 40, its outward normal points at the middle
+    # angle m_k and its plane lies 10 cos(pi / 40) m from the axis. (Each wall triangle is found by
+    # its centroid's angle about the axis.)
+    p = tower.vertices_n[tower.triangles]
+    wall_ids = np.arange(2 * nt, len(tower.triangles))
+    centroid = p[wall_ids].mean(axis=1)
+    angle = np.arctan2(centroid[:, 1], centroid[:, 0] - 50.0) % (2 * np.pi)
+    k = np.floor(angle / (2 * np.pi / 40)).astype(int)
+    mid = (k + 0.5) * 2 * np.pi / 40
+    normal = np.c_[np.cos(mid), np.sin(mid)]
+    camera_side = normal @ np.array([-50.0, 0.0]) - 10.0 * math.cos(math.pi / 40)  # the camera at (0, 0)
+    facing = {int(t) for t, s in zip(wall_ids, camera_side, strict=True) if s > 0}
+    assert 0 < len(facing) < len(wall_ids) / 2  # from outside a convex prism, fewer than half
+    # Between roof (-20) and bottom (4): neither cap faces the camera, only the walls turned to it;
+    # nothing of the tower behind.
+    assert drawn(-5.0) == facing
     # Above the roof the roof faces the camera; the bottom still does not.
-    assert drawn(-30.0) == tri_tower - bottom
+    assert drawn(-30.0) == facing | top
     # Below the bottom cap (and inside the depth of nothing): the bottom faces it, the roof does not.
-    assert drawn(10.0) == tri_tower - top
-    # Both sides drawn: no cap is left out (the frustum still is).
+    assert drawn(10.0) == facing | bottom
+    # Both sides drawn: no cap or wall is left out (the frustum still is).
     assert drawn(-5.0, cull_back_faces=False) == tri_tower
 
 
@@ -234,3 +249,37 @@ def test_level_of_detail_follows_distance():
     assert buoy_drawn[0] and not buoy_drawn[-1]  # 0.7 m at 6.4 km: a tenth of a pixel
     full = idx.select(View(np.array([-6400.0, 0.0, -3.0]), camera_rotation(0.0), 256, 144, math.radians(90)), True)
     assert full.count.sum() > 0 and int((full.first + full.count).max()) <= len(mesh.triangles)  # level 0 only
+
+
+def test_compiled_chunk_choice_equals_the_numpy_statement():
+    """`select`'s compiled chunk pass picks the chunks `chunks_reference` (NumPy) picks, in the same order.
+
+    Over random camera poses, fields of view and far planes, with and without back-face culling and
+    with levels of detail (towers of 40 vertices get coarser levels), in and out of range.
+    """
+    from asvsim.sensors.camera.culling import lod_levels
+
+    mesh, objs = scattered_scene(5)
+    lod, level, tol = lod_levels(mesh, objs)
+    tri = np.r_[mesh.triangles, lod.mesh.triangles + len(mesh.vertices_n)]
+    idx = StaticIndex(
+        np.r_[mesh.vertices_n, lod.mesh.vertices_n], tri, np.r_[mesh.object_index, lod.mesh.object_index],
+        np.r_[np.zeros(len(mesh.triangles), int), level], tol,
+    )  # fmt: skip
+    plain = StaticIndex(mesh.vertices_n, mesh.triangles, mesh.object_index)
+    rng = np.random.default_rng(8)
+    seen = set()
+    for _ in range(300):
+        reach = 200.0 if rng.random() < 0.6 else 2500.0  # among the towers, or kilometres off
+        pos = np.r_[rng.uniform(-reach, reach, 2), rng.uniform(-80.0, 10.0)]
+        rot = rotation_from_euler(rng.uniform(-0.3, 0.3), rng.uniform(-0.8, 0.5), rng.uniform(-np.pi, np.pi))
+        v = View(pos, rot, int(rng.integers(16, 300)), int(rng.integers(16, 200)), rng.uniform(0.3, 2.5),
+                 far_m=float(rng.choice([50.0, 400.0, 20000.0])))  # fmt: skip
+        for index in (idx, plain):
+            for cull in (True, False):
+                lod_px = None if rng.random() < 0.3 else float(rng.uniform(0.3, 4.0))
+                want = index.chunks_reference(v, cull, lod_px)
+                got = index._chunks_compiled(v, cull, lod_px)
+                np.testing.assert_array_equal(got, want)
+                seen.add(len(want) > 0)
+    assert seen == {True, False}  # views that draw something and views that draw nothing

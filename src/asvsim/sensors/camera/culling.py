@@ -10,7 +10,11 @@ Per view (`StaticIndex.select`) the renderer draws only
 - horizontal caps that can face the camera: with back faces culled (the renderer's default), an
   up-facing cap (a roof, an island top) seen from below it and a down-facing cap (the bottom cap of
   a prism under the water) seen from above it are back faces, drawn by nobody; skipping them changes
-  no pixel.
+  no pixel;
+- of the chunks left, with back faces culled, only the triangles that can face the camera (the
+  camera not behind the triangle's plane by more than a small margin, `cull_kernels.front_runs`):
+  the walls turned away from the camera, about half of them, are back faces too, and llvmpipe
+  spends about as long on a back face it discards as on a small triangle it draws.
 
 These two are exact: the image is the unculled image bit for bit (colour, depth, ids, normals), as
 the triangles drawn are the same triangles in the same order (the order decides ties in the depth
@@ -34,6 +38,10 @@ silhouette, depth within the 3 x 3 neighbourhood's range or 0.5 %, colour change
 levels in <= 0.2 % of the pixels; measured at 256 x 144 over seven views: at most 11 changed ids
 and 12 such colours in a view of 36,864 pixels).
 
+The choice per view is one compiled pass over objects and chunks (`cull_kernels.select_chunks`,
+the same rules as the NumPy `StaticIndex.chunks_reference`, which the tests compare it with) and one
+over the chosen chunks' triangles.
+
 Frames: world NED, metres; the camera frame of `View` (x forward, y right, z down).
 """
 
@@ -46,6 +54,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from asvsim.sensors.camera.cull_kernels import front_runs, plane_of_triangles, select_chunks
 from asvsim.world.scene import TriangleMesh
 
 if TYPE_CHECKING:
@@ -293,6 +302,7 @@ class StaticIndex:
         oi = np.asarray(object_index, dtype=np.int64)
         lv = np.zeros(len(tri), dtype=np.int64) if level is None else np.asarray(level, dtype=np.int64)
         kind, cap_z = _kinds(v, tri)
+        self._normals, self._offsets = plane_of_triangles(v, tri)
         # Objects as slots 0..n-1 (in the order of their index); small objects' caps are not split off.
         obj_ids, slot = np.unique(oi, return_inverse=True)
         n_obj = len(obj_ids)
@@ -397,9 +407,49 @@ class StaticIndex:
 
     def select(self, view: View, cull_back_faces: bool = True, lod_px: float | None = None) -> DrawList:
         """The runs of triangles this view draws (see the module docstring)."""
-        none = DrawList(np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
         if self.chunks == 0:
-            return none
+            return DrawList(np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64))
+        ch = self._chunks_compiled(view, cull_back_faces, lod_px)
+        return self._runs_of(ch, view, cull_back_faces)
+
+    def _runs_of(self, ch: np.ndarray, view: View, cull_back_faces: bool) -> DrawList:
+        """The triangle runs of chunks `ch` (drawing order): with back faces culled, those that can face the camera."""
+        if cull_back_faces:  # per triangle: those the camera is behind are left out, runs merged
+            cam = np.ascontiguousarray(view.position_n, dtype=np.float64)
+            first, count = front_runs(ch, self.first, self.count, self.centre, self.ext, self._normals,
+                                      self._offsets, cam)  # fmt: skip
+            return DrawList(first, count)
+        first, count = self.first[ch], self.count[ch]
+        if len(first) > 1:  # merge consecutive runs
+            brk = np.empty(len(first), dtype=bool)
+            brk[0] = True
+            np.not_equal(first[1:], first[:-1] + count[:-1], out=brk[1:])
+            starts = np.flatnonzero(brk)
+            first, count = first[starts], np.add.reduceat(count, starts)
+        return DrawList(first, count)
+
+    def _chunks_compiled(self, view: View, cull_back_faces: bool, lod_px: float | None) -> np.ndarray:
+        """The chunks the view draws, in drawing order, in one compiled pass (`cull_kernels.select_chunks`)."""
+        f = view.focal_px
+        th, tv = (view.width / 2.0) / f, (view.height / 2.0) / f
+        lod = float(lod_px) if (self.has_lod and lod_px is not None and lod_px > 0) else -1.0
+        params = np.array([th * (1.0 + 1e-4), tv * (1.0 + 1e-4), view.near_m, view.far_m, f, lod,
+                           f * math.sqrt(1.0 + th * th + tv * tv), 1.0 if cull_back_faces else 0.0])  # fmt: skip
+        rot = np.ascontiguousarray(view.rotation_nc, dtype=np.float64)
+        return select_chunks(
+            rot, np.ascontiguousarray(view.position_n, dtype=np.float64), params,
+            self.obj_centre, self.obj_ext, self.obj_margin, self.obj_ok, self.obj_diag, self.tolerance,
+            self.range_start, self.range_end, self.centre, self.ext, self.margin, self.kind, self.cap_lo, self.cap_hi,
+            self.level, self.draw_rank, _CAP_MARGIN_M,
+        )  # fmt: skip
+
+    def chunks_reference(self, view: View, cull_back_faces: bool = True, lod_px: float | None = None) -> np.ndarray:
+        """The chunks the view draws, in drawing order, in NumPy: the readable statement of the rules.
+
+        `select` runs the same rules compiled (`cull_kernels.select_chunks`); the tests compare them.
+        """
+        if self.chunks == 0:
+            return np.zeros(0, dtype=np.int64)
         inside, near = self._frustum(view, self.obj_centre, self.obj_ext, self.obj_margin)
         objs = np.flatnonzero(inside & self.obj_ok)
         lvl = np.zeros(len(objs), dtype=np.int64)
@@ -417,7 +467,7 @@ class StaticIndex:
         n = self.range_end[objs, lvl] - a
         total = int(n.sum())
         if total == 0:
-            return none
+            return np.zeros(0, dtype=np.int64)
         ch = np.arange(total) + np.repeat(a - (np.cumsum(n) - n), n)
         multi = np.repeat(n > 1, n)  # objects of one chunk were tested whole
         if multi.any():
@@ -434,12 +484,4 @@ class StaticIndex:
             m = np.where(self.level[ch] > 0, -_CAP_MARGIN_M, _CAP_MARGIN_M)
             away = ((k == _KIND_UP) & (cz > self.cap_hi[ch] + m)) | ((k == _KIND_DOWN) & (cz < self.cap_lo[ch] - m))
             ch = ch[~away]
-        ch = ch[np.argsort(self.draw_rank[ch], kind="stable")]
-        first, count = self.first[ch], self.count[ch]
-        if len(first) > 1:  # merge consecutive runs
-            brk = np.empty(len(first), dtype=bool)
-            brk[0] = True
-            np.not_equal(first[1:], first[:-1] + count[:-1], out=brk[1:])
-            starts = np.flatnonzero(brk)
-            first, count = first[starts], np.add.reduceat(count, starts)
-        return DrawList(first, count)
+        return ch[np.argsort(self.draw_rank[ch], kind="stable")]

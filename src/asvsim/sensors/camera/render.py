@@ -61,9 +61,11 @@ in vec3 in_normal;
 in int in_id;
 in vec3 in_albedo;
 out vec3 v_pos;
-out vec3 v_normal;
+// Normal, id and albedo are the same at a triangle's three corners (`_soup`): taken from one corner
+// (flat), not interpolated, which spares llvmpipe setting up their interpolation per triangle.
+flat out vec3 v_normal;
 flat out int v_id;
-out vec3 v_albedo;
+flat out vec3 v_albedo;
 void main() {
     v_pos = in_pos;
     v_normal = in_normal;
@@ -110,9 +112,9 @@ _MESH_FS = (
     + """
 uniform float u_ambient;
 in vec3 v_pos;
-in vec3 v_normal;
+flat in vec3 v_normal;
 flat in int v_id;
-in vec3 v_albedo;
+flat in vec3 v_albedo;
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out int o_id;
 layout(location = 2) out float o_depth;
