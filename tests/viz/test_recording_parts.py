@@ -307,3 +307,92 @@ def test_the_writers_put_waits_while_depth_captures_are_not_written():
     assert not third.is_alive()
     w.close()
     assert sink.got == [0, 1, 2]
+
+
+class _ThreadSink(_ListSink):
+    """Notes the thread of every write and counts flushes."""
+
+    def __init__(self, overlaps: bool | None = None, fail_at: int | None = None) -> None:
+        super().__init__(fail_at=fail_at)
+        if overlaps is not None:
+            self.overlaps = overlaps
+        self.threads: set[int] = set()
+        self.flushes = 0
+
+    def write(self, cap) -> None:
+        import threading
+
+        self.threads.add(threading.get_ident())
+        super().write(cap.frame.time_s)
+
+    def flush(self) -> None:
+        self.flushes += 1
+
+
+def _recorded(sinks, samples: int = 9, **kw):
+    sim = Simulator.from_scenario("port", seed=0)
+    sim.set_controls(sim.vessel_names[0], 0.8, 0.5)
+    from asvsim.viz.recorder import RunRecorder
+
+    rec = RunRecorder(sim, sinks, rate_hz=10.0, **kw)
+    times = []
+    for _ in range(samples):
+        times.append(float(sim.time_s))
+        rec.capture()
+        sim.step(rec.steps_to_next_frame())
+    return rec, times
+
+
+def test_sinks_that_overlap_write_on_a_background_thread_the_others_on_the_recording_thread():
+    import threading
+
+    here = threading.get_ident()
+    inline, plain, behind = _ThreadSink(overlaps=False), _ThreadSink(), _ThreadSink(overlaps=True)
+    rec, times = _recorded([inline, plain, behind])
+    rec.flush()
+    # After flush every capture is written, the recording goes on.
+    assert inline.got == plain.got == behind.got == times
+    assert inline.flushes == plain.flushes == behind.flushes == 1
+    rec.close()
+    assert inline.threads == plain.threads == {here}
+    assert len(behind.threads) == 1 and here not in behind.threads
+    assert inline.closed and plain.closed and behind.closed
+    # Forced one way or the other.
+    a, b = _ThreadSink(), _ThreadSink(overlaps=True)
+    rec, _ = _recorded([a, b], background=False)
+    rec.close()
+    assert a.threads == b.threads == {here}
+    a, b = _ThreadSink(), _ThreadSink(overlaps=True)
+    rec, _ = _recorded([a, b], background=True)
+    rec.close()
+    assert here not in a.threads | b.threads and a.got == b.got
+    with pytest.raises(ValueError, match="background"):
+        _recorded([_ThreadSink()], samples=0, background="yes")
+
+
+def test_a_failing_background_sink_still_lets_the_recording_thread_sinks_finish_their_files():
+    """The error comes back in a later capture or in close; close still finishes every sink."""
+    from asvsim.viz.recorder import RunRecorder
+
+    sim = Simulator.from_scenario("port", seed=0)
+    inline, behind = _ThreadSink(), _ThreadSink(overlaps=True, fail_at=3)
+    rec = RunRecorder(sim, [inline, behind], rate_hz=10.0)
+    for _ in range(12):
+        try:
+            rec.capture()
+        except RuntimeError as exc:
+            assert "sink failed" in str(exc)
+            break
+        sim.step(rec.steps_to_next_frame())
+    with pytest.raises(RuntimeError, match="sink failed"):
+        rec.close()
+    assert inline.closed and behind.closed
+    assert behind.got == inline.got[:3] and len(inline.got) >= 3
+
+
+def test_flush_without_sinks_waits_for_the_writer_only():
+    behind = _ThreadSink(overlaps=True)
+    rec, times = _recorded([behind])
+    rec.flush(sinks=False)
+    assert behind.got == times and behind.flushes == 0
+    rec.close()

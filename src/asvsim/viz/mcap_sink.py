@@ -242,6 +242,11 @@ class McapSink:
         self._frame_base.log(self._frame_text(f).encode("utf-8"), ns, None)
         self.messages += 1
 
+    def flush(self) -> None:
+        """Write the open chunk to the file (the file is complete only after `close`)."""
+        if self._writer is not None:
+            self._writer.flush()
+
     def close(self) -> None:
         """Finish the file."""
         if self._writer is not None:

@@ -169,13 +169,25 @@ class NewData:
 
 
 class Sink(Protocol):
-    """Where captures go."""
+    """Where captures go.
+
+    A sink may also have `flush()` (send what it holds back) and `overlaps = True`: its `write`
+    spends most of its time outside the GIL (a video encoder), so that writing it on a background
+    thread overlaps the simulation (`RunRecorder`).
+    """
 
     def write(self, capture: Capture) -> None:
         """Record one capture."""
 
     def close(self) -> None:
         """Finish the output."""
+
+
+def _flush_sink(sink: Sink) -> None:
+    """A sink's own `flush()` (optional: send what it holds back to its output), if it has one."""
+    flush = getattr(sink, "flush", None)
+    if callable(flush):
+        flush()
 
 
 def _latest(sensor: Any) -> Any:
@@ -292,6 +304,15 @@ class _Writer:
             self._queue.put(self._group)
             self._group = []
 
+    def flush(self) -> None:
+        """Wait until every capture handed over so far is written (the thread stays up)."""
+        if self._group:
+            self._queue.put(self._group)
+            self._group = []
+        while self._done < self._sent and self._thread.is_alive():
+            time.sleep(self.WAIT_S)
+        self._raise()
+
     def close(self) -> None:
         """Write what is queued, stop the thread, close the sinks."""
         if self._group:
@@ -307,9 +328,13 @@ class _Writer:
 class RunRecorder:
     """Samples `sim` every 1 / rate_hz simulated seconds into `sinks`.
 
-    The sinks write on a background thread (`background`, default), so that encoding overlaps the
-    simulation; they see the captures in order (handed over in groups of four samples) and
-    produce the same bytes either way.
+    Sinks whose work is mostly outside the GIL (`overlaps = True`: the video sink, whose encoder
+    releases it) write on a background thread, so that encoding overlaps the simulation; the
+    others (MCAP, Rerun: Python building messages) write on the recording thread, where they cost
+    less: on a background thread they take the GIL from the simulation in turns, and every hand-over
+    costs more than the overlap gains (measured: `asvsim bench recording`, sinks `*_fg`). Either
+    way a sink sees the captures in order (handed over in groups of four samples) and produces the
+    same bytes.
 
     Args:
         sim: the simulator (read only).
@@ -317,7 +342,8 @@ class RunRecorder:
         ego: the vessel described (default: the first).
         rate_hz: samples per simulated second, 1 to 120.
         waypoints_n: (W, 2) waypoints to draw (default: the simulator's goal, if any).
-        background: write on a background thread.
+        background: True: every sink writes on a background thread; False: every sink on the
+            recording thread; None (default): the sinks with `overlaps = True` on a background thread.
     """
 
     def __init__(
@@ -328,7 +354,7 @@ class RunRecorder:
         ego: str | None = None,
         rate_hz: float = 10.0,
         waypoints_n: np.ndarray | None = None,
-        background: bool = True,
+        background: bool | None = None,
     ) -> None:
         self.sim = sim
         self.ego = ego if ego is not None else sim.vessel_names[0]
@@ -345,7 +371,15 @@ class RunRecorder:
         self._pending: list[str] = []
         self.waypoint_radius_m = max(5.0, float(sim.vessel_params(self.ego).length_m))
         self._waypoint = 0
-        self._writer = _Writer(self.sinks) if background and self.sinks else None
+        if background is not None and not isinstance(background, bool):
+            raise ValueError(f"recording background: must be True, False or None, got {background!r}")
+
+        def threaded(sink: Sink) -> bool:
+            return bool(background) if background is not None else bool(getattr(sink, "overlaps", False))
+
+        behind = [sink for sink in self.sinks if threaded(sink)]
+        self._inline = [sink for sink in self.sinks if not threaded(sink)]
+        self._writer = _Writer(behind) if behind else None
         self._sampler = FrameSampler(sim, self.ego)
 
     def steps_to_next_frame(self) -> int:
@@ -428,22 +462,37 @@ class RunRecorder:
                       data["imu"], series)  # fmt: skip
         if self._writer is not None:
             self._writer.put(cap)
-        else:
-            for sink in self.sinks:
-                sink.write(cap)
+        for sink in self._inline:
+            sink.write(cap)
         self.captures += 1
         while self._next_s <= t + 1e-9:
             self._next_s += self.period_s
         return True
 
+    def flush(self, sinks: bool = True) -> None:
+        """Write every capture taken so far and have each sink send what it holds back.
+
+        Waits for the writing thread; the recording goes on (`capture` may follow). A sink's
+        `flush` is optional: MCAP writes its open chunk, Rerun sends its batched rows and waits for
+        its own threads. `sinks=False`: only wait until the sinks' `write` calls are done (their
+        libraries' own threads may still be at work).
+        """
+        if self._writer is not None:
+            self._writer.flush()
+        if sinks:
+            for sink in self.sinks:
+                _flush_sink(sink)
+
     def close(self) -> None:
         """Finish writing and close every sink."""
-        if self._writer is not None:
-            writer, self._writer = self._writer, None
-            writer.close()
-            return
-        for sink in self.sinks:
-            sink.close()
+        writer, self._writer = self._writer, None
+        inline, self._inline = self._inline, []
+        try:
+            if writer is not None:
+                writer.close()
+        finally:  # the files of the sinks on this thread are finished even if a threaded sink failed
+            for sink in inline:
+                sink.close()
 
 
 class VideoSink:
@@ -472,6 +521,7 @@ class VideoSink:
         detail_span_m: float = 120.0,
         png_dir: str | os.PathLike | None = None,
     ) -> None:
+        self.overlaps = True  # the encoder (PyAV) releases the GIL: written on a background thread
         self.compositor = Compositor(scene, size, view=view, detail_span_m=detail_span_m)
         self.writer = VideoWriter(path, fps, size, png_dir=png_dir)
 

@@ -301,6 +301,11 @@ class RerunSink:
         self._waiting = 0
         self._sent_at = time.monotonic()
 
+    def flush(self) -> None:
+        """Send the rows collected so far and wait until the SDK has written them."""
+        self._flush()
+        self.rec.flush()
+
     def close(self) -> None:
         """Send what is collected, flush and finish the recording.
 

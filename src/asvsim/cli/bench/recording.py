@@ -9,9 +9,22 @@ attached runs `run_s` simulated seconds twice, back to back in one process:
   `.rrd`), closed (file complete) before the clock stops.
 
 The overhead is recorded / plain - 1, in wall time and in CPU time of the process (all threads:
-the recorder's writer and the libraries' own threads count). Each repetition makes fresh
-simulators and measures plain and recorded one after the other; the figures are the medians over
-the repetitions of each repetition's ratio, so that a load that drifts over minutes cancels.
+the recorder's writer and the libraries' own threads count). The figures are the medians over
+the repetitions of each repetition's ratio.
+
+How plain and recorded are timed (`method`):
+
+* "interleaved" (default): two simulators side by side in one process, one plain, one recorded,
+  advanced in turn by `segments` equal slices of the run (order ABBA: plain, recorded, recorded,
+  plain, ...), each slice timed. A recorded slice ends with `RunRecorder.flush(sinks=False)`: it
+  waits until the writing thread has written every capture, so that this work (Python, holding
+  the GIL) is counted in the slice and none spills into the next plain slice. The sinks' libraries'
+  own threads (Rerun's batching and encoding, in Rust, without the GIL) are left running, as in a
+  real run, where they overlap the simulation on another core; `close`, which waits for them,
+  counts too. The virtual machines this runs on change
+  speed by 10-15 % over seconds to minutes: two 5-second runs one after the other see different
+  machines, while slices of half a second, in both orders, see the same.
+* "sequential": the whole plain run, then the whole recorded run (the method before).
 
 `--against SRC` measures another source tree (for example the code before a change) the same
 way, in its own processes, alternating with this one: `old_*` and `new_*` figures side by side.
@@ -33,14 +46,18 @@ from typing import Any
 from asvsim.cli.bench.video import port_sim
 
 SINKS = ("mcap", "rrd", "none")
-#: Also known: the same sinks written on the recording thread (`RunRecorder(background=False)`).
-FOREGROUND = ("mcap_fg", "rrd_fg")
+#: How plain and recorded runs are timed (module docstring).
+METHODS = ("interleaved", "sequential")
+#: Also known: the same sinks forced onto the recording thread (`RunRecorder(background=False)`, `*_fg`) or
+#: onto a background thread (`background=True`, `*_bg`); the plain names take the recorder's default
+#: (MCAP and Rerun on the recording thread since the default changed, on a background thread before).
+FOREGROUND = ("mcap_fg", "rrd_fg", "mcap_bg", "rrd_bg")
 
 
 
 
 def _make_sinks(name: str, folder: str, k: int) -> Callable[[Any], list[Any]]:
-    name = name.removesuffix("_fg")
+    name = name.removesuffix("_fg").removesuffix("_bg")
 
     def make(sim: Any) -> list[Any]:
         if name == "mcap":
@@ -56,8 +73,37 @@ def _make_sinks(name: str, folder: str, k: int) -> Callable[[Any], list[Any]]:
     return make
 
 
+def _where(background: bool | None) -> dict[str, Any]:
+    """`RunRecorder`'s `background` argument: left out for the default (an older tree has another default)."""
+    return {} if background is None else {"background": background}
+
+
+def _drainer(rec: Any) -> Callable[[], None]:
+    """A call that waits until `rec`'s writing thread has written every capture (`flush(sinks=False)`).
+
+    Trees from before `RunRecorder.flush` (measured with `--against`): their writer's counts of
+    captures handed over and written, where it has them.
+    """
+    if callable(getattr(rec, "flush", None)):
+        return lambda: rec.flush(sinks=False)
+    writer = getattr(rec, "_writer", None)
+    if writer is None:
+        return lambda: None
+    if not all(hasattr(writer, a) for a in ("_group", "_queue", "_sent", "_done")):
+        raise RuntimeError("this tree's recorder cannot be waited for: measure it with method='sequential'")
+
+    def drain() -> None:
+        if writer._group:
+            writer._queue.put(writer._group)
+            writer._group = []
+        while writer._done < writer._sent and writer._thread.is_alive():
+            time.sleep(0.0005)
+
+    return drain
+
+
 def timed_run(
-    run_s: float, make_sinks: Callable[[Any], list[Any]] | None, rate_hz: float = 10.0, background: bool = True
+    run_s: float, make_sinks: Callable[[Any], list[Any]] | None, rate_hz: float = 10.0, background: bool | None = None
 ) -> tuple[float, float]:
     """(wall s, process CPU s) of a `run_s` port run, recorded into `make_sinks(sim)` (None: plain)."""
     from asvsim.viz.recorder import RunRecorder
@@ -67,7 +113,7 @@ def timed_run(
     if make_sinks is None:
         sim.run_for(run_s)
     else:
-        rec = RunRecorder(sim, make_sinks(sim), rate_hz=rate_hz, background=background)
+        rec = RunRecorder(sim, make_sinks(sim), rate_hz=rate_hz, **_where(background))
         rec.capture()
         while sim.time_s < run_s - 1e-9:
             sim.step(rec.steps_to_next_frame())
@@ -76,19 +122,76 @@ def timed_run(
     return time.perf_counter() - w0, time.process_time() - c0
 
 
-def one_repetition(run_s: float, sinks: tuple[str, ...] = SINKS) -> dict[str, float]:
-    """One repetition: for each sink a plain run and a recorded run back to back; the ratios - 1.
+def interleaved_run(
+    run_s: float, make_sinks: Callable[[Any], list[Any]], segments: int = 12, rate_hz: float = 10.0,
+    background: bool | None = None,
+) -> tuple[float, float, float, float]:
+    """(plain wall s, plain CPU s, recorded wall s, recorded CPU s) of two `run_s` port runs in slices.
+
+    A plain and a recorded simulator advance in turn by `run_s / segments` simulated seconds, in the
+    order plain, recorded, recorded, plain, ... (see the module docstring).
+    """
+    from asvsim.viz.recorder import RunRecorder
+
+    if not (isinstance(segments, int) and segments >= 2):
+        raise ValueError(f"segments: must be an integer >= 2, got {segments!r}")
+    plain, recorded = port_sim(), port_sim()
+    totals = {"plain": [0.0, 0.0], "recorded": [0.0, 0.0]}
+
+    def timed(side: str, work: Callable[[], None]) -> None:
+        w0, c0 = time.perf_counter(), time.process_time()
+        work()
+        totals[side][0] += time.perf_counter() - w0
+        totals[side][1] += time.process_time() - c0
+
+    holder: list[Any] = []
+    timed("recorded", lambda: holder.append(RunRecorder(recorded, make_sinks(recorded), rate_hz=rate_hz,
+                                                        **_where(background))))  # fmt: skip
+    rec = holder[0]
+    drain = _drainer(rec)
+    timed("recorded", lambda: rec.capture())
+    for k in range(segments):
+        t_end = run_s * (k + 1) / segments
+
+        def plain_slice(t_end: float = t_end) -> None:
+            plain.step(max(1, int(round((t_end - float(plain.time_s)) / float(plain.physics_dt)))))
+
+        def recorded_slice(t_end: float = t_end) -> None:
+            while float(recorded.time_s) < t_end - 1e-9:
+                recorded.step(rec.steps_to_next_frame())
+                rec.capture()
+            drain()
+
+        order = [("plain", plain_slice), ("recorded", recorded_slice)]
+        for side, work in order if k % 2 == 0 else order[::-1]:
+            timed(side, work)
+    timed("recorded", rec.close)
+    return totals["plain"][0], totals["plain"][1], totals["recorded"][0], totals["recorded"][1]
+
+
+def one_repetition(
+    run_s: float, sinks: tuple[str, ...] = SINKS, method: str = "interleaved", segments: int = 12
+) -> dict[str, float]:
+    """One repetition: for each sink a plain run and a recorded run (`method`); the ratios - 1.
 
     Short warm-up runs first, so that neither side pays for compiling kernels or importing the sinks.
     """
+    if method not in METHODS:
+        raise ValueError(f"method: must be one of {list(METHODS)}, got {method!r}")
     out: dict[str, float] = {}
     with tempfile.TemporaryDirectory() as tmp:
         timed_run(2.0, None)  # warm-up: compiled kernels, scene caches, the sinks' imports
         for k, name in enumerate(sinks):
             timed_run(1.0, _make_sinks(name, tmp, 100 + k))
         for k, name in enumerate(sinks):
-            plain_w, plain_c = timed_run(run_s, None)
-            rec_w, rec_c = timed_run(run_s, _make_sinks(name, tmp, k), background=not name.endswith("_fg"))
+            background = {"_fg": False, "_bg": True}.get(name[-3:])
+            if method == "interleaved":
+                plain_w, plain_c, rec_w, rec_c = interleaved_run(
+                    run_s, _make_sinks(name, tmp, k), segments, background=background
+                )
+            else:
+                plain_w, plain_c = timed_run(run_s, None)
+                rec_w, rec_c = timed_run(run_s, _make_sinks(name, tmp, k), background=background)
             out[f"{name}_wall_overhead"] = rec_w / plain_w - 1.0
             out[f"{name}_cpu_overhead"] = rec_c / plain_c - 1.0
             out[f"{name}_plain_wall_s"] = plain_w
@@ -96,19 +199,14 @@ def one_repetition(run_s: float, sinks: tuple[str, ...] = SINKS) -> dict[str, fl
     return out
 
 
-def _child(src: str | None, run_s: float, sinks: tuple[str, ...]) -> dict[str, float]:
+def _child(src: str | None, run_s: float, sinks: tuple[str, ...], method: str, segments: int) -> dict[str, float]:
     env = dict(os.environ)
     if src is not None:
         env["PYTHONPATH"] = os.pathsep.join([src, env.get("PYTHONPATH", "")]).rstrip(os.pathsep)
-    code = (
-        "import json, sys; from asvsim.cli.bench.recording import one_repetition; "
-        f"print(json.dumps(one_repetition({run_s!r}, {tuple(sinks)!r})))"
-    )
+    args = f"({run_s!r}, {tuple(sinks)!r}, {method!r}, {segments!r})"
+    code = f"import json; from asvsim.cli.bench.recording import one_repetition as f; print(json.dumps(f{args}))"
     if src is not None:  # the other tree may not have this module: run this file's function there
-        code = (
-            f"import json, runpy; m = runpy.run_path({__file__!r}); "
-            f"print(json.dumps(m['one_repetition']({run_s!r}, {tuple(sinks)!r})))"
-        )
+        code = f"import json, runpy; m = runpy.run_path({__file__!r}); print(json.dumps(m['one_repetition']{args}))"
     res = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=False)
     if res.returncode != 0:
         raise RuntimeError(f"benchmark child failed ({src or 'this tree'}):\n{res.stderr[-2000:]}")
@@ -126,6 +224,8 @@ def run_benchmark(
     against: str | None = None,
     sinks: tuple[str, ...] = SINKS,
     quiet: bool = False,
+    method: str = "interleaved",
+    segments: int = 12,
 ) -> dict[str, Any]:
     """The overhead figures (medians over `repeats`); with `against`, old (that tree) and new side by side."""
     from asvsim.viz.progress import progress_bar
@@ -135,28 +235,37 @@ def run_benchmark(
     bad = [s for s in sinks if s not in SINKS + FOREGROUND]
     if bad:
         raise ValueError(f"sinks: unknown {bad}; known: {list(SINKS + FOREGROUND)}")
+    if method not in METHODS:
+        raise ValueError(f"method: must be one of {list(METHODS)}, got {method!r}")
+    if not (isinstance(segments, int) and segments >= 2):
+        raise ValueError(f"segments: must be an integer >= 2, got {segments!r}")
     trees: list[tuple[str, str | None]] = [("new_", None)] if against is None else [("old_", against), ("new_", None)]
     reps: dict[str, list[dict[str, float]]] = {p: [] for p, _ in trees}
     with progress_bar(repeats * len(trees), desc="bench recording", unit="rep", quiet=quiet) as bar:
         for _ in range(repeats):
             for prefix, src in trees:
-                reps[prefix].append(_child(src, run_s, sinks))
+                reps[prefix].append(_child(src, run_s, sinks, method, segments))
                 bar.update(1)
-    out: dict[str, Any] = {"run_s": run_s, "repeats": repeats, "rate_hz": 10.0}
+    out: dict[str, Any] = {"run_s": run_s, "repeats": repeats, "rate_hz": 10.0, "method": method}
+    if method == "interleaved":
+        out["segments"] = segments
     for prefix, _ in trees:
         out |= _medians(reps[prefix], prefix if against is not None else "")
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
-    """`python benchmarks/bench_recording.py [--against SRC] [--repeats N] [--run-s S] [--quiet]`."""
+    """`python benchmarks/bench_recording.py [--against SRC] [--repeats N] [--run-s S] [--method M] [--quiet]`."""
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--against", help="another source tree (its `src` folder) measured alongside, as old_*")
     p.add_argument("--repeats", type=int, default=3, help="repetitions (medians are reported)")
     p.add_argument("--run-s", type=float, default=60.0, help="simulated seconds per run")
     p.add_argument("--sinks", default=",".join(SINKS), help=f"comma-separated, of {', '.join(SINKS + FOREGROUND)}")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--method", choices=METHODS, default="interleaved", help="how plain and recorded are timed")
+    p.add_argument("--segments", type=int, default=12, help="slices of the interleaved method")
     args = p.parse_args(argv)
-    result = run_benchmark(args.run_s, args.repeats, args.against, tuple(args.sinks.split(",")), args.quiet)
+    result = run_benchmark(args.run_s, args.repeats, args.against, tuple(args.sinks.split(",")), args.quiet,
+                           args.method, args.segments)  # fmt: skip
     print(json.dumps(result))
     return 0
