@@ -199,6 +199,7 @@ def test_the_recorders_trail_is_the_last_positions_and_frames_keep_theirs(monkey
         seen.append(sim.vessel_state(ego).eta_n[:2].copy())
         rec.capture()
         sim.step(rec.steps_to_next_frame())
+    rec.flush()  # the sinks on the recording thread get the captures in groups
     assert len(caps) == 17
     for k, cap in enumerate(caps):
         np.testing.assert_array_equal(cap.frame.trail_n, np.array(seen[max(0, k - 2) : k + 1]))
@@ -396,3 +397,19 @@ def test_flush_without_sinks_waits_for_the_writer_only():
     rec.flush(sinks=False)
     assert behind.got == times and behind.flushes == 0
     rec.close()
+
+
+def test_sinks_on_the_recording_thread_get_the_captures_in_groups_in_order():
+    from asvsim.viz.recorder import INLINE_BATCH
+
+    sink = _ThreadSink()
+    rec, times = _recorded([sink], samples=INLINE_BATCH - 1)
+    assert sink.got == []  # held until a group is full
+    rec.capture()  # the group's last: written
+    assert len(sink.got) == INLINE_BATCH and sink.got[: len(times)] == times
+    rec.sim.step(rec.steps_to_next_frame())
+    rec.capture()
+    assert len(sink.got) == INLINE_BATCH
+    rec.close()  # the rest, then closed
+    assert len(sink.got) == INLINE_BATCH + 1 and sink.closed
+    assert sink.got == sorted(sink.got)

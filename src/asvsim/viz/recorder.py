@@ -50,6 +50,10 @@ from asvsim.world.scene import Scene
 
 #: Longest trail kept, samples.
 TRAIL_FRAMES = 2000
+#: The sinks on the recording thread get the captures in groups of this many (in order): their code
+#: then runs once warm for several samples instead of once, cold, after every simulation step (a
+#: sample's messages cost several times more between steps than in a row).
+INLINE_BATCH = 16
 #: JPEG quality of recorded radar pictures.
 JPEG_QUALITY = 85
 
@@ -332,9 +336,9 @@ class RunRecorder:
     releases it) write on a background thread, so that encoding overlaps the simulation; the
     others (MCAP, Rerun: Python building messages) write on the recording thread, where they cost
     less: on a background thread they take the GIL from the simulation in turns, and every hand-over
-    costs more than the overlap gains (measured: `asvsim bench recording`, sinks `*_fg`). Either
-    way a sink sees the captures in order (handed over in groups of four samples) and produces the
-    same bytes.
+    costs more than the overlap gains (measured: `asvsim bench recording`, sinks `*_fg`). Those get
+    the captures in groups of `INLINE_BATCH` (so `flush` or `close` finishes the last ones). Either
+    way a sink sees the captures in order (handed over in groups) and produces the same bytes.
 
     Args:
         sim: the simulator (read only).
@@ -379,6 +383,7 @@ class RunRecorder:
 
         behind = [sink for sink in self.sinks if threaded(sink)]
         self._inline = [sink for sink in self.sinks if not threaded(sink)]
+        self._held: list[Capture] = []  # captures not yet written to the inline sinks
         self._writer = _Writer(behind) if behind else None
         self._sampler = FrameSampler(sim, self.ego)
 
@@ -462,12 +467,21 @@ class RunRecorder:
                       data["imu"], series)  # fmt: skip
         if self._writer is not None:
             self._writer.put(cap)
-        for sink in self._inline:
-            sink.write(cap)
+        if self._inline:
+            self._held.append(cap)
+            if len(self._held) >= INLINE_BATCH:
+                self._write_held()
         self.captures += 1
         while self._next_s <= t + 1e-9:
             self._next_s += self.period_s
         return True
+
+    def _write_held(self) -> None:
+        """Write the held captures to the sinks on this thread, in order."""
+        held, self._held = self._held, []
+        for sink in self._inline:
+            for cap in held:
+                sink.write(cap)
 
     def flush(self, sinks: bool = True) -> None:
         """Write every capture taken so far and have each sink send what it holds back.
@@ -479,6 +493,7 @@ class RunRecorder:
         """
         if self._writer is not None:
             self._writer.flush()
+        self._write_held()
         if sinks:
             for sink in self.sinks:
                 _flush_sink(sink)
@@ -486,13 +501,16 @@ class RunRecorder:
     def close(self) -> None:
         """Finish writing and close every sink."""
         writer, self._writer = self._writer, None
-        inline, self._inline = self._inline, []
         try:
             if writer is not None:
                 writer.close()
         finally:  # the files of the sinks on this thread are finished even if a threaded sink failed
-            for sink in inline:
-                sink.close()
+            try:
+                self._write_held()
+            finally:
+                inline, self._inline = self._inline, []
+                for sink in inline:
+                    sink.close()
 
 
 class VideoSink:
