@@ -413,3 +413,26 @@ def test_sinks_on_the_recording_thread_get_the_captures_in_groups_in_order():
     rec.close()  # the rest, then closed
     assert len(sink.got) == INLINE_BATCH + 1 and sink.closed
     assert sink.got == sorted(sink.got)
+
+
+def test_radar_pictures_made_beside_the_simulation_are_the_captures_own():
+    """The picture thread's radar picture and JPEG equal `kernels.radar_picture` and `jpeg_bytes` of the frame."""
+    from asvsim.cli.bench.video import port_sim
+    from asvsim.viz.recorder import RunRecorder, jpeg_bytes
+
+    sim = port_sim()  # with a radar
+    keep = Keep()
+    rec = RunRecorder(sim, [keep], rate_hz=10.0)
+    for _ in range(40):
+        rec.capture()
+        sim.step(rec.steps_to_next_frame())
+    rec.close()
+    with_radar = [c for c in keep.captures if c.radar is not None]
+    assert len({id(c.radar) for c in with_radar}) >= 2  # the antenna turned at least once
+    for a, b in zip(with_radar, with_radar[1:], strict=False):
+        assert (a.radar_products is b.radar_products) == (a.radar is b.radar)  # one picture per radar image
+    for c in with_radar[:: max(1, len(with_radar) // 6)]:
+        assert c.radar_products is not None
+        want = kernels.radar_picture(c.frame.radar_image)
+        np.testing.assert_array_equal(c.radar_picture, want)
+        assert c.radar_jpeg == jpeg_bytes(want)

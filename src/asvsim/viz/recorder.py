@@ -33,6 +33,7 @@ import queue
 import threading
 import time
 from collections.abc import Mapping, Sequence
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, Protocol
@@ -67,6 +68,16 @@ def jpeg_bytes(rgb: np.ndarray, quality: int = JPEG_QUALITY) -> bytes:
     return buf.getvalue()
 
 
+def radar_products(image: np.ndarray) -> tuple[np.ndarray, bytes]:
+    """(`kernels.radar_picture(image)`, its `jpeg_bytes`): the radar picture as recordings keep it.
+
+    Both release the GIL (a compiled pass, Pillow's encoder), so they run on the recorder's picture
+    thread beside the simulation.
+    """
+    pic = radar_picture(image)
+    return pic, jpeg_bytes(pic)
+
+
 def detail_span_m(length_m: float) -> float:
     """Side of the detail map around a vessel of length `length_m`, m: 20 lengths, at least 40 m."""
     return max(40.0, 20.0 * float(length_m))
@@ -97,6 +108,8 @@ class Capture:
     events: tuple[str, ...] = ()
     imu: Any = None
     values: Mapping[str, float] = field(default_factory=dict)
+    #: (radar_picture, radar_jpeg) being made on the recorder's picture thread, or None (made here).
+    radar_products: Future[tuple[np.ndarray, bytes]] | None = field(default=None, compare=False, repr=False)
 
     @cached_property
     def boxes(self) -> HullBoxes:
@@ -114,7 +127,11 @@ class Capture:
     @cached_property
     def radar_picture(self) -> np.ndarray | None:
         """The radar display as recordings keep it (`panels.radar_rgb`: RGB uint8), made once for all sinks."""
-        return None if self.frame.radar_image is None else radar_picture(self.frame.radar_image)
+        if self.frame.radar_image is None:
+            return None
+        if self.radar_products is not None:
+            return self.radar_products.result()[0]
+        return radar_picture(self.frame.radar_image)
 
     @cached_property
     def lidar_packed(self) -> bytes | None:
@@ -126,6 +143,8 @@ class Capture:
     @cached_property
     def radar_jpeg(self) -> bytes | None:
         """`radar_picture` as JPEG (quality `JPEG_QUALITY`), made once for all sinks."""
+        if self.frame.radar_image is not None and self.radar_products is not None:
+            return self.radar_products.result()[1]
         pic = self.radar_picture
         return None if pic is None else jpeg_bytes(pic)
 
@@ -384,6 +403,9 @@ class RunRecorder:
         behind = [sink for sink in self.sinks if threaded(sink)]
         self._inline = [sink for sink in self.sinks if not threaded(sink)]
         self._held: list[Capture] = []  # captures not yet written to the inline sinks
+        # A new radar picture (about once per antenna turn) is made beside the simulation.
+        self._pictures: ThreadPoolExecutor | None = None
+        self._radar_seen: tuple[Any, Future[tuple[np.ndarray, bytes]] | None] = (None, None)
         self._writer = _Writer(behind) if behind else None
         self._sampler = FrameSampler(sim, self.ego)
 
@@ -464,7 +486,7 @@ class RunRecorder:
             events.append(f"collision of {self.ego} with {self.sim.collision_info(self.ego).object_name}")
         self._collided = frame.collided
         cap = Capture(frame, data["lidar"], data["radar"], data["cameras"], data["gnss"], tuple(events),
-                      data["imu"], series)  # fmt: skip
+                      data["imu"], series, self._radar_products(data["radar"], frame.radar_image))  # fmt: skip
         if self._writer is not None:
             self._writer.put(cap)
         if self._inline:
@@ -475,6 +497,19 @@ class RunRecorder:
         while self._next_s <= t + 1e-9:
             self._next_s += self.period_s
         return True
+
+    def _radar_products(self, radar: Any, image: np.ndarray | None) -> Future[tuple[np.ndarray, bytes]] | None:
+        """The picture thread's (picture, JPEG) of this radar data (started when the data is new)."""
+        if radar is None or image is None:
+            return None
+        last, future = self._radar_seen
+        if radar is last and future is not None:
+            return future
+        if self._pictures is None:
+            self._pictures = ThreadPoolExecutor(max_workers=1, thread_name_prefix="asvsim-radar-picture")
+        future = self._pictures.submit(radar_products, image)
+        self._radar_seen = (radar, future)
+        return future
 
     def _write_held(self) -> None:
         """Write the held captures to the sinks on this thread, in order."""
@@ -511,6 +546,9 @@ class RunRecorder:
                 inline, self._inline = self._inline, []
                 for sink in inline:
                     sink.close()
+                if self._pictures is not None:
+                    self._pictures.shutdown(wait=True)
+                    self._pictures = None
 
 
 class VideoSink:

@@ -24,6 +24,11 @@ How plain and recorded are timed (`method`):
   counts too. The virtual machines this runs on change
   speed by 10-15 % over seconds to minutes: two 5-second runs one after the other see different
   machines, while slices of half a second, in both orders, see the same.
+* "alternated": the two simulators alternate sample by sample (the plain one stepped by as many
+  physics steps as the recorded one to its next sample), and the overhead is the recorded side's
+  steps plus its captures over the plain side's steps. The steadiest figure (drift cancels within
+  milliseconds), but it leaves out what the recording does to the simulation's caches: the plain
+  steps run right after a capture too.
 * "sequential": the whole plain run, then the whole recorded run (the method before).
 
 `--against SRC` measures another source tree (for example the code before a change) the same
@@ -41,13 +46,14 @@ import sys
 import tempfile
 import time
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from asvsim.cli.bench.video import port_sim
 
 SINKS = ("mcap", "rrd", "none")
 #: How plain and recorded runs are timed (module docstring).
-METHODS = ("interleaved", "sequential")
+METHODS = ("interleaved", "alternated", "sequential")
 #: Also known: the same sinks forced onto the recording thread (`RunRecorder(background=False)`, `*_fg`) or
 #: onto a background thread (`background=True`, `*_bg`); the plain names take the recorder's default
 #: (MCAP and Rerun on the recording thread since the default changed, on a background thread before).
@@ -169,6 +175,37 @@ def interleaved_run(
     return totals["plain"][0], totals["plain"][1], totals["recorded"][0], totals["recorded"][1]
 
 
+def alternated_run(
+    run_s: float, make_sinks: Callable[[Any], list[Any]], rate_hz: float = 10.0, background: bool | None = None
+) -> tuple[float, float, float, float]:
+    """(plain wall s, plain CPU s, recorded wall s, recorded CPU s): two `run_s` port runs, sample by sample."""
+    from asvsim.viz.recorder import RunRecorder
+
+    plain, recorded = port_sim(), port_sim()
+    w = {"plain": 0.0, "recorded": 0.0}
+    c = {"plain": 0.0, "recorded": 0.0}
+
+    def timed(side: str, work: Callable[[], Any]) -> Any:
+        w0, c0 = time.perf_counter(), time.process_time()
+        out = work()
+        w[side] += time.perf_counter() - w0
+        c[side] += time.process_time() - c0
+        return out
+
+    rec = timed("recorded", lambda: RunRecorder(recorded, make_sinks(recorded), rate_hz=rate_hz, **_where(background)))
+    timed("recorded", rec.capture)
+    def recorded_sample(k: int) -> None:
+        recorded.step(k)
+        rec.capture()
+
+    while float(recorded.time_s) < run_s - 1e-9:
+        k = rec.steps_to_next_frame()
+        timed("plain", partial(plain.step, k))
+        timed("recorded", partial(recorded_sample, k))
+    timed("recorded", rec.close)
+    return w["plain"], c["plain"], w["recorded"], c["recorded"]
+
+
 def one_repetition(
     run_s: float, sinks: tuple[str, ...] = SINKS, method: str = "interleaved", segments: int = 12
 ) -> dict[str, float]:
@@ -189,6 +226,8 @@ def one_repetition(
                 plain_w, plain_c, rec_w, rec_c = interleaved_run(
                     run_s, _make_sinks(name, tmp, k), segments, background=background
                 )
+            elif method == "alternated":
+                plain_w, plain_c, rec_w, rec_c = alternated_run(run_s, _make_sinks(name, tmp, k), background=background)
             else:
                 plain_w, plain_c = timed_run(run_s, None)
                 rec_w, rec_c = timed_run(run_s, _make_sinks(name, tmp, k), background=background)
