@@ -12,7 +12,10 @@ def test_each_method_times_a_plain_and_a_recorded_run_of_the_same_length(method)
     out = recording.one_repetition(1.0, ("none",), method, 2)
     assert out["none_plain_wall_s"] > 0 and out["none_wall_s"] > 0
     assert -0.9 < out["none_wall_overhead"] < 5.0  # the same simulated second on both sides
-    assert set(out) == {"none_wall_overhead", "none_cpu_overhead", "none_plain_wall_s", "none_wall_s"}
+    base = {"none_wall_overhead", "none_cpu_overhead", "none_plain_wall_s", "none_wall_s"}
+    assert set(out) == (base | {"none_recording_share", "none_steps_change"} if method == "interleaved" else base)
+    if method == "interleaved":  # the two parts add up to the overhead
+        assert abs(out["none_recording_share"] + out["none_steps_change"] - out["none_wall_overhead"]) < 1e-9
 
 
 def test_the_interleaved_slices_advance_both_simulators_to_the_run_length():

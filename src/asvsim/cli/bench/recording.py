@@ -21,9 +21,14 @@ How plain and recorded are timed (`method`):
   the GIL) is counted in the slice and none spills into the next plain slice. The sinks' libraries'
   own threads (Rerun's batching and encoding, in Rust, without the GIL) are left running, as in a
   real run, where they overlap the simulation on another core; `close`, which waits for them,
-  counts too. The virtual machines this runs on change
-  speed by 10-15 % over seconds to minutes: two 5-second runs one after the other see different
-  machines, while slices of half a second, in both orders, see the same.
+  counts too. The recorded simulator's own steps are also timed, which splits the wall overhead
+  into `recording_share` (the recorder's and the sinks' time over the plain run's: steady, a few
+  tenths of a point between repetitions) and `steps_change` (the recorded simulator's steps against
+  the plain one's: the machine's noise, plus what the recording does to the simulation's caches).
+  The virtual machines this runs on change speed by 10-15 % over seconds to minutes: two 5-second
+  runs one after the other see different machines; slices of half a second in both orders see
+  nearer the same, but the wall overhead of one repetition still moves by +-5 points (all of it in
+  `steps_change`), so take medians over many repetitions.
 * "alternated": the two simulators alternate sample by sample (the plain one stepped by as many
   physics steps as the recorded one to its next sample), and the overhead is the recorded side's
   steps plus its captures over the plain side's steps. The steadiest figure (drift cancels within
@@ -151,6 +156,7 @@ def interleaved_run(
         totals[side][1] += time.process_time() - c0
 
     holder: list[Any] = []
+    steps = [0.0]  # wall s of the recorded simulator's own steps (the rest of its slices: recording)
     timed("recorded", lambda: holder.append(RunRecorder(recorded, make_sinks(recorded), rate_hz=rate_hz,
                                                         **_where(background))))  # fmt: skip
     rec = holder[0]
@@ -164,7 +170,9 @@ def interleaved_run(
 
         def recorded_slice(t_end: float = t_end) -> None:
             while float(recorded.time_s) < t_end - 1e-9:
+                t0 = time.perf_counter()
                 recorded.step(rec.steps_to_next_frame())
+                steps[0] += time.perf_counter() - t0
                 rec.capture()
             drain()
 
@@ -172,7 +180,12 @@ def interleaved_run(
         for side, work in order if k % 2 == 0 else order[::-1]:
             timed(side, work)
     timed("recorded", rec.close)
+    last_steps_s[0] = steps[0]
     return totals["plain"][0], totals["plain"][1], totals["recorded"][0], totals["recorded"][1]
+
+
+#: Wall seconds the last `interleaved_run`'s recorded simulator spent in its own steps.
+last_steps_s = [0.0]
 
 
 def alternated_run(
@@ -231,6 +244,9 @@ def one_repetition(
             else:
                 plain_w, plain_c = timed_run(run_s, None)
                 rec_w, rec_c = timed_run(run_s, _make_sinks(name, tmp, k), background=background)
+            if method == "interleaved":  # the wall overhead = the recording's share + the steps' change
+                out[f"{name}_recording_share"] = (rec_w - last_steps_s[0]) / plain_w
+                out[f"{name}_steps_change"] = last_steps_s[0] / plain_w - 1.0
             out[f"{name}_wall_overhead"] = rec_w / plain_w - 1.0
             out[f"{name}_cpu_overhead"] = rec_c / plain_c - 1.0
             out[f"{name}_plain_wall_s"] = plain_w
