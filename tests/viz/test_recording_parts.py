@@ -422,6 +422,7 @@ def test_radar_pictures_made_beside_the_simulation_are_the_captures_own():
 
     sim = port_sim()  # with a radar
     keep = Keep()
+    keep.uses_radar_jpeg = True  # as McapSink: the JPEG made on the picture thread too
     rec = RunRecorder(sim, [keep], rate_hz=10.0)
     for _ in range(40):
         rec.capture()
@@ -432,7 +433,7 @@ def test_radar_pictures_made_beside_the_simulation_are_the_captures_own():
     for a, b in zip(with_radar, with_radar[1:], strict=False):
         assert (a.radar_products is b.radar_products) == (a.radar is b.radar)  # one picture per radar image
     for c in with_radar[:: max(1, len(with_radar) // 6)]:
-        assert c.radar_products is not None
+        assert c.radar_products is not None and c.radar_products.result()[1] is not None
         want = kernels.radar_picture(c.frame.radar_image)
         np.testing.assert_array_equal(c.radar_picture, want)
         assert c.radar_jpeg == jpeg_bytes(want)

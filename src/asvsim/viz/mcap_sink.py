@@ -62,7 +62,7 @@ def _png(rgb: np.ndarray) -> bytes:
 
 
 class McapSink:
-    """Writes captures to an MCAP file.
+    """Writes captures to an MCAP file (radar pictures as JPEG: `uses_radar_jpeg`).
 
     Args:
         scene: the world (written once at the start).
@@ -95,6 +95,7 @@ class McapSink:
             raise ValueError(f"mcap path {str(path)!r} exists; choose another file or remove it")
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._t0 = float(t0_s)
+        self.uses_radar_jpeg = True  # the recorder makes the radar JPEGs beside the simulation
         self._ctx = foxglove.Context()
         # compressed on the writing thread: the SDK's zstd worker threads cost more CPU in all
         options = MCAPWriteOptions(compression=kinds[compression], compression_threads=0)

@@ -68,14 +68,14 @@ def jpeg_bytes(rgb: np.ndarray, quality: int = JPEG_QUALITY) -> bytes:
     return buf.getvalue()
 
 
-def radar_products(image: np.ndarray) -> tuple[np.ndarray, bytes]:
-    """(`kernels.radar_picture(image)`, its `jpeg_bytes`): the radar picture as recordings keep it.
+def radar_products(image: np.ndarray, jpeg: bool = True) -> tuple[np.ndarray, bytes | None]:
+    """(`kernels.radar_picture(image)`, its `jpeg_bytes` or None): the radar picture as recordings keep it.
 
     Both release the GIL (a compiled pass, Pillow's encoder), so they run on the recorder's picture
     thread beside the simulation.
     """
     pic = radar_picture(image)
-    return pic, jpeg_bytes(pic)
+    return pic, jpeg_bytes(pic) if jpeg else None
 
 
 def detail_span_m(length_m: float) -> float:
@@ -109,7 +109,7 @@ class Capture:
     imu: Any = None
     values: Mapping[str, float] = field(default_factory=dict)
     #: (radar_picture, radar_jpeg) being made on the recorder's picture thread, or None (made here).
-    radar_products: Future[tuple[np.ndarray, bytes]] | None = field(default=None, compare=False, repr=False)
+    radar_products: Future[tuple[np.ndarray, bytes | None]] | None = field(default=None, compare=False, repr=False)
 
     @cached_property
     def boxes(self) -> HullBoxes:
@@ -144,7 +144,9 @@ class Capture:
     def radar_jpeg(self) -> bytes | None:
         """`radar_picture` as JPEG (quality `JPEG_QUALITY`), made once for all sinks."""
         if self.frame.radar_image is not None and self.radar_products is not None:
-            return self.radar_products.result()[1]
+            made = self.radar_products.result()[1]
+            if made is not None:
+                return made
         pic = self.radar_picture
         return None if pic is None else jpeg_bytes(pic)
 
@@ -194,9 +196,10 @@ class NewData:
 class Sink(Protocol):
     """Where captures go.
 
-    A sink may also have `flush()` (send what it holds back) and `overlaps = True`: its `write`
+    A sink may also have `flush()` (send what it holds back), `overlaps = True`: its `write`
     spends most of its time outside the GIL (a video encoder), so that writing it on a background
-    thread overlaps the simulation (`RunRecorder`).
+    thread overlaps the simulation (`RunRecorder`), and `uses_radar_jpeg = True`: it reads
+    `Capture.radar_jpeg`, which the recorder then makes beside the simulation with the picture.
     """
 
     def write(self, capture: Capture) -> None:
@@ -405,7 +408,8 @@ class RunRecorder:
         self._held: list[Capture] = []  # captures not yet written to the inline sinks
         # A new radar picture (about once per antenna turn) is made beside the simulation.
         self._pictures: ThreadPoolExecutor | None = None
-        self._radar_seen: tuple[Any, Future[tuple[np.ndarray, bytes]] | None] = (None, None)
+        self._radar_seen: tuple[Any, Future[tuple[np.ndarray, bytes | None]] | None] = (None, None)
+        self._radar_jpeg = any(getattr(sink, "uses_radar_jpeg", False) for sink in self.sinks)
         self._writer = _Writer(behind) if behind else None
         self._sampler = FrameSampler(sim, self.ego)
 
@@ -498,7 +502,9 @@ class RunRecorder:
             self._next_s += self.period_s
         return True
 
-    def _radar_products(self, radar: Any, image: np.ndarray | None) -> Future[tuple[np.ndarray, bytes]] | None:
+    def _radar_products(
+        self, radar: Any, image: np.ndarray | None
+    ) -> Future[tuple[np.ndarray, bytes | None]] | None:
         """The picture thread's (picture, JPEG) of this radar data (started when the data is new)."""
         if radar is None or image is None:
             return None
@@ -507,7 +513,7 @@ class RunRecorder:
             return future
         if self._pictures is None:
             self._pictures = ThreadPoolExecutor(max_workers=1, thread_name_prefix="asvsim-radar-picture")
-        future = self._pictures.submit(radar_products, image)
+        future = self._pictures.submit(radar_products, image, self._radar_jpeg)
         self._radar_seen = (radar, future)
         return future
 
