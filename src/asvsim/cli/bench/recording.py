@@ -32,8 +32,10 @@ How plain and recorded are timed (`method`):
 * "alternated": the two simulators alternate sample by sample (the plain one stepped by as many
   physics steps as the recorded one to its next sample), and the overhead is the recorded side's
   steps plus its captures over the plain side's steps. The steadiest figure (drift cancels within
-  milliseconds), but it leaves out what the recording does to the simulation's caches: the plain
-  steps run right after a capture too.
+  milliseconds), but it leaves out what the recording does to the simulation's caches (the plain
+  steps run right after a capture too), and work on other threads (a background writer, the
+  picture thread, Rerun's own threads) overlaps the plain side's steps and is not counted: a
+  figure for the recording thread's own cost, not for the wall time.
 * "sequential": the whole plain run, then the whole recorded run (the method before).
 
 `--against SRC` measures another source tree (for example the code before a change) the same
