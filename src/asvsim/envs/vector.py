@@ -239,7 +239,9 @@ class PortNavigationVectorEnv(VectorEnv):
         ws = np.zeros(self.num_envs, np.int64)
         mask = np.zeros(self.num_envs, bool)
         for i in rows:
-            ws[i] = self._plans[i].world_seed
+            plan = self._plans[i]
+            assert plan is not None  # every row in `rows` has been reset
+            ws[i] = plan.world_seed
             mask[i] = True
         return {"world_seed": ws, "_world_seed": mask}
 
@@ -255,8 +257,9 @@ class PortNavigationVectorEnv(VectorEnv):
             return self._edges
         T = self._n_traffic
         ps, qs, envs, slots = [], [], [], []
-        for j, i in enumerate(rows):
-            sw = self._static[i]
+        worlds = [self._static[i] for i in rows]
+        for j, sw in enumerate(worlds):
+            assert sw is not None  # every row in `rows` has a world
             for p, q, slot in ((sw.p_in, sw.q_in, 0), (sw.p_out, sw.q_out, T + 1)):
                 ps.append(p)
                 qs.append(q)
@@ -264,8 +267,8 @@ class PortNavigationVectorEnv(VectorEnv):
                 slots.append(np.full(len(p), slot, np.int64))
         out = {
             "p": np.concatenate(ps), "q": np.concatenate(qs), "env": np.concatenate(envs),
-            "slot": np.concatenate(slots), "z_top": np.array([self._static[i].z_top for i in rows]),
-            "z_bottom": np.array([self._static[i].z_bottom for i in rows]),
+            "slot": np.concatenate(slots), "z_top": np.array([sw.z_top for sw in worlds if sw is not None]),
+            "z_bottom": np.array([sw.z_bottom for sw in worlds if sw is not None]),
         }  # fmt: skip
         if full:
             self._edges = out
