@@ -327,23 +327,24 @@ class _Writer:
         self._sent += 1
         self._group.append(cap)
         if len(self._group) >= self.batch:
+            self._hand_over()
+
+    def _hand_over(self) -> None:
+        """Queue the group being filled (if any) for the writer thread."""
+        if self._group:
             self._queue.put(self._group)
             self._group = []
 
     def flush(self) -> None:
         """Wait until every capture handed over so far is written (the thread stays up)."""
-        if self._group:
-            self._queue.put(self._group)
-            self._group = []
+        self._hand_over()
         while self._done < self._sent and self._thread.is_alive():
             time.sleep(self.WAIT_S)
         self._raise()
 
     def close(self) -> None:
         """Write what is queued, stop the thread, close the sinks."""
-        if self._group:
-            self._queue.put(self._group)
-            self._group = []
+        self._hand_over()
         self._queue.put(None)
         self._thread.join()
         for sink in self.sinks:

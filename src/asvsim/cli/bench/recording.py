@@ -135,59 +135,66 @@ def timed_run(
     return time.perf_counter() - w0, time.process_time() - c0
 
 
+class _Clock:
+    """Wall and process-CPU seconds spent per side ("plain", "recorded") in timed calls."""
+
+    def __init__(self) -> None:
+        self.wall = {"plain": 0.0, "recorded": 0.0}
+        self.cpu = {"plain": 0.0, "recorded": 0.0}
+
+    def __call__(self, side: str, work: Callable[[], Any]) -> Any:
+        """Run `work()`, add its wall and CPU time to `side`; returns what it returns."""
+        w0, c0 = time.perf_counter(), time.process_time()
+        out = work()
+        self.wall[side] += time.perf_counter() - w0
+        self.cpu[side] += time.process_time() - c0
+        return out
+
+    def totals(self) -> tuple[float, float, float, float]:
+        """(plain wall s, plain CPU s, recorded wall s, recorded CPU s)."""
+        return self.wall["plain"], self.cpu["plain"], self.wall["recorded"], self.cpu["recorded"]
+
+
 def interleaved_run(
     run_s: float, make_sinks: Callable[[Any], list[Any]], segments: int = 12, rate_hz: float = 10.0,
     background: bool | None = None,
-) -> tuple[float, float, float, float]:
-    """(plain wall s, plain CPU s, recorded wall s, recorded CPU s) of two `run_s` port runs in slices.
+) -> tuple[float, float, float, float, float]:
+    """(plain wall s, plain CPU s, recorded wall s, recorded CPU s, recorded steps' wall s) of two `run_s` port runs.
 
     A plain and a recorded simulator advance in turn by `run_s / segments` simulated seconds, in the
-    order plain, recorded, recorded, plain, ... (see the module docstring).
+    order plain, recorded, recorded, plain, ... (see the module docstring); the last figure is the
+    part of the recorded wall time spent in the recorded simulator's own steps.
     """
     from asvsim.viz.recorder import RunRecorder
 
     if not (isinstance(segments, int) and segments >= 2):
         raise ValueError(f"segments: must be an integer >= 2, got {segments!r}")
     plain, recorded = port_sim(), port_sim()
-    totals = {"plain": [0.0, 0.0], "recorded": [0.0, 0.0]}
-
-    def timed(side: str, work: Callable[[], None]) -> None:
-        w0, c0 = time.perf_counter(), time.process_time()
-        work()
-        totals[side][0] += time.perf_counter() - w0
-        totals[side][1] += time.process_time() - c0
-
-    holder: list[Any] = []
-    steps = [0.0]  # wall s of the recorded simulator's own steps (the rest of its slices: recording)
-    timed("recorded", lambda: holder.append(RunRecorder(recorded, make_sinks(recorded), rate_hz=rate_hz,
-                                                        **_where(background))))  # fmt: skip
-    rec = holder[0]
+    timed = _Clock()
+    steps_s = 0.0
+    rec = timed("recorded", lambda: RunRecorder(recorded, make_sinks(recorded), rate_hz=rate_hz, **_where(background)))
     drain = _drainer(rec)
-    timed("recorded", lambda: rec.capture())
+    timed("recorded", rec.capture)
+
+    def plain_slice(t_end: float) -> None:
+        plain.step(max(1, int(round((t_end - float(plain.time_s)) / float(plain.physics_dt)))))
+
+    def recorded_slice(t_end: float) -> None:
+        nonlocal steps_s
+        while float(recorded.time_s) < t_end - 1e-9:
+            t0 = time.perf_counter()
+            recorded.step(rec.steps_to_next_frame())
+            steps_s += time.perf_counter() - t0
+            rec.capture()
+        drain()
+
     for k in range(segments):
         t_end = run_s * (k + 1) / segments
-
-        def plain_slice(t_end: float = t_end) -> None:
-            plain.step(max(1, int(round((t_end - float(plain.time_s)) / float(plain.physics_dt)))))
-
-        def recorded_slice(t_end: float = t_end) -> None:
-            while float(recorded.time_s) < t_end - 1e-9:
-                t0 = time.perf_counter()
-                recorded.step(rec.steps_to_next_frame())
-                steps[0] += time.perf_counter() - t0
-                rec.capture()
-            drain()
-
         order = [("plain", plain_slice), ("recorded", recorded_slice)]
         for side, work in order if k % 2 == 0 else order[::-1]:
-            timed(side, work)
+            timed(side, partial(work, t_end))
     timed("recorded", rec.close)
-    last_steps_s[0] = steps[0]
-    return totals["plain"][0], totals["plain"][1], totals["recorded"][0], totals["recorded"][1]
-
-
-#: Wall seconds the last `interleaved_run`'s recorded simulator spent in its own steps.
-last_steps_s = [0.0]
+    return (*timed.totals(), steps_s)
 
 
 def alternated_run(
@@ -197,18 +204,10 @@ def alternated_run(
     from asvsim.viz.recorder import RunRecorder
 
     plain, recorded = port_sim(), port_sim()
-    w = {"plain": 0.0, "recorded": 0.0}
-    c = {"plain": 0.0, "recorded": 0.0}
-
-    def timed(side: str, work: Callable[[], Any]) -> Any:
-        w0, c0 = time.perf_counter(), time.process_time()
-        out = work()
-        w[side] += time.perf_counter() - w0
-        c[side] += time.process_time() - c0
-        return out
-
+    timed = _Clock()
     rec = timed("recorded", lambda: RunRecorder(recorded, make_sinks(recorded), rate_hz=rate_hz, **_where(background)))
     timed("recorded", rec.capture)
+
     def recorded_sample(k: int) -> None:
         recorded.step(k)
         rec.capture()
@@ -218,7 +217,7 @@ def alternated_run(
         timed("plain", partial(plain.step, k))
         timed("recorded", partial(recorded_sample, k))
     timed("recorded", rec.close)
-    return w["plain"], c["plain"], w["recorded"], c["recorded"]
+    return timed.totals()
 
 
 def one_repetition(
@@ -237,8 +236,9 @@ def one_repetition(
             timed_run(1.0, _make_sinks(name, tmp, 100 + k))
         for k, name in enumerate(sinks):
             background = {"_fg": False, "_bg": True}.get(name[-3:])
+            steps_s: float | None = None
             if method == "interleaved":
-                plain_w, plain_c, rec_w, rec_c = interleaved_run(
+                plain_w, plain_c, rec_w, rec_c, steps_s = interleaved_run(
                     run_s, _make_sinks(name, tmp, k), segments, background=background
                 )
             elif method == "alternated":
@@ -246,9 +246,9 @@ def one_repetition(
             else:
                 plain_w, plain_c = timed_run(run_s, None)
                 rec_w, rec_c = timed_run(run_s, _make_sinks(name, tmp, k), background=background)
-            if method == "interleaved":  # the wall overhead = the recording's share + the steps' change
-                out[f"{name}_recording_share"] = (rec_w - last_steps_s[0]) / plain_w
-                out[f"{name}_steps_change"] = last_steps_s[0] / plain_w - 1.0
+            if steps_s is not None:  # the wall overhead = the recording's share + the steps' change
+                out[f"{name}_recording_share"] = (rec_w - steps_s) / plain_w
+                out[f"{name}_steps_change"] = steps_s / plain_w - 1.0
             out[f"{name}_wall_overhead"] = rec_w / plain_w - 1.0
             out[f"{name}_cpu_overhead"] = rec_c / plain_c - 1.0
             out[f"{name}_plain_wall_s"] = plain_w

@@ -90,27 +90,6 @@ def front_runs(
     return out_first[:runs].copy(), out_count[:runs].copy()
 
 
-@njit(cache=True, nogil=True)
-def gather_rows(rows: np.ndarray, first: np.ndarray, count: np.ndarray, out: np.ndarray) -> int:
-    """Copy the row runs `rows[first[k] : first[k] + count[k]]`, in order, to the start of `out`.
-
-    Args:
-        rows: (T, B) uint8, one row of vertex bytes per triangle (its three corners).
-        first, count: (R,) runs of rows.
-        out: (>= sum(count), B) uint8, written from row 0.
-
-    Returns:
-        The number of rows written.
-    """
-    k = 0
-    for r in range(first.shape[0]):
-        a = first[r]
-        n = count[r]
-        out[k : k + n] = rows[a : a + n]
-        k += n
-    return k
-
-
 @njit(cache=True, nogil=True, inline="always")
 def _box_in_view(
     r: np.ndarray, cam_c: np.ndarray, centre: np.ndarray, ext: np.ndarray, i: int, margin: float, view: np.ndarray
